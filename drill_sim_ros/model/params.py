@@ -1,0 +1,310 @@
+"""The single source of truth for every model parameter.
+
+`SimParams` holds the paper's Tables 1-3, the Eq. 19 friction constants, the model switches that
+select the reduced cases I-IV, the inputs and the numerics. Every field carries its unit, a
+description and its valid range in `dataclasses.field(metadata=...)`; ROS parameters, YAML presets
+and CLI `--set` options are all derived from these fields (see `field_specs`).
+
+Symbols follow the paper (equation numbers in the docs); SI units throughout.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any, Iterator, Mapping
+
+CHOICE_FIELDS: dict[str, tuple[str, ...]] = {
+    "bit_law": ("cutting", "switch_friction"),
+    "integrator": ("semi_implicit", "euler"),
+    "initial_state": ("steady", "rest"),
+    "stiffness_source": ("table2", "geometry"),
+    "friction_steepness": ("divide", "multiply"),
+}
+
+
+def _p(default: Any, unit: str, doc: str, lo: float | None = None, hi: float | None = None,
+       *, open_lo: bool = False, runtime: bool = False) -> Any:
+    """A parameter field with its unit, description and valid closed range [lo, hi].
+
+    `open_lo` makes the lower bound exclusive (x > lo); `runtime` marks parameters whose change
+    while the simulation runs has a physical meaning (friction, inputs, tolerances).
+    """
+    return field(default=default, metadata={
+        "unit": unit, "doc": doc, "min": lo, "max": hi, "open_lo": open_lo, "runtime": runtime})
+
+
+@dataclass(frozen=True)
+class SimParams:
+    """All parameters of the 6-DOF horizontal drill-string model (SI units)."""
+
+    # --- Table 1: geometry and material -------------------------------------------------------
+    L_p: float = _p(1000.0, "m", "drill-pipe length L_p (Table 1)", 0.0, 2e4, open_lo=True)
+    D_p1: float = _p(0.127, "m", "drill-pipe outer diameter D_p1 (Table 1)", 0.0, 1.0,
+                     open_lo=True)
+    D_p2: float = _p(0.108, "m", "drill-pipe inner diameter D_p2 (Table 1)", 0.0, 1.0)
+    D_b: float = _p(0.216, "m", "bit (and borehole) diameter D_b; bit radius a = D_b/2 (Table 1)",
+                    0.0, 2.0, open_lo=True)
+    L_c: float = _p(200.0, "m", "drill-collar length L_c (Table 1)", 0.0, 5e3, open_lo=True)
+    D_c1: float = _p(0.152, "m", "drill-collar outer diameter D_c1 (Table 1)", 0.0, 1.0,
+                     open_lo=True)
+    D_c2: float = _p(0.057, "m", "drill-collar inner diameter D_c2 (Table 1)", 0.0, 1.0)
+    E: float = _p(200e9, "Pa", "Young's modulus E (Table 1)", 0.0, 1e13, open_lo=True)
+    G: float = _p(77e9, "Pa", "shear modulus G (Table 1)", 0.0, 1e13, open_lo=True)
+    rho: float = _p(8e3, "kg/m^3", "steel density rho (Table 1)", 0.0, 1e5, open_lo=True)
+
+    # --- Table 2: lumped parameters of Eq. 2 --------------------------------------------------
+    m1: float = _p(2.8e4, "kg", "Disk 1 (drill-pipe) mass m1 (Table 2)", 0.0, 1e8, open_lo=True)
+    m2: float = _p(2.5e4, "kg", "Disk 2 (BHA) mass m2 (Table 2)", 0.0, 1e8, open_lo=True)
+    J1: float = _p(97.5, "kg m^2", "Disk 1 moment of inertia J1 (Table 2)", 0.0, 1e6,
+                   open_lo=True)
+    J2: float = _p(83.0, "kg m^2", "Disk 2 moment of inertia J2 (Table 2)", 0.0, 1e6,
+                   open_lo=True)
+    e: float = _p(8e-3, "m", "mass eccentricity e of Disk 1 (Table 2, Eq. 2)", 0.0, 0.5)
+    k_a: float = _p(7e5, "N/m", "axial stiffness k_a (Table 2; Eq. 37 gives 2EA/L_p)", 0.0, 1e12,
+                    open_lo=True)
+    k_b: float = _p(2.6e5, "N/m", "bending stiffness k_b (Table 2, from ref. [8]; Eq. 37 gives "
+                    "48EI_x/L_p^3)", 0.0, 1e12, open_lo=True)
+    k_t: float = _p(938.0, "N m/rad", "torsional stiffness k_t (Table 2; Eq. 37 gives 2GI_0/L_p)",
+                    0.0, 1e12, open_lo=True)
+    eta: float = _p(0.02, "1", "axial damping ratio eta = c_a/(2 sqrt(k_a m1)) (Eq. 3, 22)",
+                    0.0, 10.0)
+    kappa: float = _p(0.02, "1", "lateral damping ratio kappa = c_b/(2 sqrt(k_b m1)) (Eq. 3)",
+                      0.0, 10.0)
+    xi: float = _p(0.02, "1", "torsional damping ratio xi = c_t/(2 sqrt(k_t J1)) (Eq. 3, 18)",
+                   0.0, 10.0)
+    F_u: float = _p(1.2e5, "N", "buoyancy force F_u on Disk 1, +y (Table 2)", 0.0, 1e9)
+    g: float = _p(9.81, "m/s^2", "gravitational acceleration g, -y (Eq. 2)", 0.0, 100.0)
+
+    # --- Reduced cases I and III: Disk 1 and Disk 2 as one (figure captions 7 and 10) --------
+    m_lumped: float = _p(5.3e4, "kg", "total mass m of the lumped string (Fig. 10, Eq. 20)",
+                         0.0, 1e8, open_lo=True)
+    J_lumped: float = _p(180.5, "kg m^2", "total inertia J of the lumped string (Figs. 7, 10)",
+                         0.0, 1e6, open_lo=True)
+    kt_lumped: float = _p(469.0, "N m/rad", "torsional stiffness k~_t of the lumped string "
+                          "(Figs. 7, 10; Eq. 18 would give GI_0/L_p)", 0.0, 1e12, open_lo=True)
+    ka_lumped: float = _p(3.5e5, "N/m", "axial stiffness k~_a of the lumped string (Fig. 10; "
+                          "Eq. 21 would give EA/L_p)", 0.0, 1e12, open_lo=True)
+
+    # --- Table 3: pipe-wall contact (Eqs. 4-11) -------------------------------------------------
+    k_p: float = _p(1e8, "N/m", "pipe-wall contact stiffness k_p (Eq. 6)", 0.0, 1e13)
+    c_p: float = _p(5e3, "N s/m", "pipe-wall contact damping c_p (Eq. 6)", 0.0, 1e10)
+    chi: float = _p(0.5, "m/s", "friction steepness chi of Eq. 9 (see friction_steepness)",
+                    0.0, 1e3, open_lo=True)
+    mu_r: float = _p(0.3, "1", "pipe-wall dynamic friction coefficient mu_r (Eq. 9; paper "
+                     "range 0.01-0.6)", 0.0, 2.0, runtime=True)
+
+    # --- Table 3: bit-rock interaction (Eqs. 12-16) ---------------------------------------------
+    mu_cd: float = _p(0.6, "1", "bit-rock dynamic friction coefficient mu_cd (Eqs. 16, 19)",
+                      0.0, 5.0, runtime=True)
+    ell: float = _p(3.8e-3, "m", "total wear-flat length l = N l_N (Eq. 16)", 0.0, 1.0)
+    gamma: float = _p(1.0, "1", "bit wear-flat geometry parameter gamma (Eq. 16)", 0.0, 10.0)
+    zeta: float = _p(0.6, "1", "cutter-face inclination zeta (Eq. 15)", 0.0, 10.0)
+    epsilon: float = _p(60e6, "Pa", "intrinsic specific energy of rock epsilon (Eq. 15)",
+                        0.0, 1e11, runtime=True)
+    sigma: float = _p(60e6, "Pa", "bit-rock contact strength sigma (Eq. 16)", 0.0, 1e11,
+                      runtime=True)
+    n_blades: int = _p(4, "1", "number of blades N (not given by the paper; MODEL_NOTES)", 1, 64)
+
+    # --- Eq. 19: switch-model dry friction of Cases I and II ------------------------------------
+    mu_sd: float = _p(0.7, "1", "bit static friction coefficient mu_sd (Eq. 19)", 0.0, 5.0,
+                      runtime=True)
+    D_v: float = _p(1e-6, "rad/s", "bit speed counted as zero (stick band D_v of Eq. 19; also "
+                    "the stick tolerance of mode 5)", 0.0, 1.0, runtime=True)
+    gamma_b: float = _p(0.9, "s/rad", "decay rate gamma_b of friction with bit speed (Eq. 19)",
+                        0.0, 1e3)
+    v_f: float = _p(1.0, "1", "unit-keeping constant v_f of Eq. 19", 0.0, 1e3, open_lo=True)
+    D_z: float = _p(1e-6, "m/s", "bit axial speed counted as zero (modes 2/3/1 boundary)",
+                    0.0, 1.0, runtime=True)
+
+    # --- Model switches: reduced cases I-IV and Section 5 ---------------------------------------
+    lumped: bool = _p(False, "", "Disk 1 and Disk 2 as one body (Cases I, III: Eqs. 17, 20)")
+    lateral: bool = _p(True, "", "lateral DOFs x1, y1 of Disk 1 and wall contact (Eq. 2)")
+    axial: bool = _p(True, "", "axial DOFs z1, z2 (off in Cases I and II)")
+    gravity: bool = _p(True, "", "gravity m1 g and buoyancy F_u on Disk 1 (off in Sec. 4, "
+                       "on in Sec. 5)")
+    bit_law: str = _p("cutting", "", "bit-rock law: 'cutting' (Eqs. 12-16, five modes) or "
+                      "'switch_friction' (Eq. 19, Cases I-II)")
+    stiffness_source: str = _p("table2", "", "'table2': masses and stiffnesses as printed "
+                               "(the figures); 'geometry': from Table 1 by Eqs. 26, 37")
+    friction_steepness: str = _p("divide", "", "Eq. 9 argument: 'divide' v_r/chi as printed, "
+                                 "or 'multiply' v_r*chi (the reading the text suggests)")
+    bounce_keeps_rock_surface: bool = _p(False, "", "False: Eq. 12 literally (the profile is "
+                                         "the bit's past z2); True: during bit bounce the rock "
+                                         "surface stays where the previous blade cut it")
+
+    # --- Inputs (the node drives theta, v0, w0 at run time) -------------------------------------
+    theta: float = _p(5 * math.pi / 3, "rad/s", "top-drive speed, mean of the profile theta(t) "
+                      "= theta + theta_amp sin(theta_freq t)", -100.0, 100.0, runtime=True)
+    theta_amp: float = _p(0.0, "rad/s", "amplitude A_0 of the sinusoidal theta profile "
+                          "(Cases I-II)", 0.0, 100.0, runtime=True)
+    theta_freq: float = _p(0.0, "rad/s", "angular frequency w_0 of the theta profile",
+                           0.0, 1e3, runtime=True)
+    v0: float = _p(6e-3, "m/s", "top-drive (block) velocity V_0, positive into the hole",
+                   -1.0, 1.0, runtime=True)
+    w0: float = _p(45e3, "N", "effective weight on bit W_0 applied on Disk 2", 0.0, 1e7,
+                   runtime=True)
+
+    # --- Numerics ---------------------------------------------------------------------------
+    dt: float = _p(1e-5, "s", "integration step (paper: 1e-5 to 1e-4)", 0.0, 1e-2, open_lo=True)
+    integrator: str = _p("semi_implicit", "", "'semi_implicit' (symplectic) Euler or 'euler' "
+                         "(Euler forward, Appendix B)")
+    initial_state: str = _p("steady", "", "'steady' drilling at the t=0 inputs, or 'rest'")
+    profile_nodes: int = _p(4096, "1", "angle-grid nodes per blade sector 2pi/N for the "
+                            "bottom-hole profile (delay, Eq. 13)", 16, 1 << 20)
+    max_penetration: float = _p(0.25, "m", "health limit: wall penetration beyond which the "
+                                "pipe is far outside the hole and stepping stops (Case IV "
+                                "reaches 0.1 m transiently with Table 3)", 0.0, 10.0,
+                                open_lo=True)
+    max_angular_speed: float = _p(2e3, "rad/s", "health limit on any angular speed",
+                                  0.0, 1e6, open_lo=True)
+    max_linear_speed: float = _p(50.0, "m/s", "health limit on any linear speed",
+                                 0.0, 1e4, open_lo=True)
+    whirl_speed_min: float = _p(0.1, "rad/s", "|psi_dot| below this is not counted as whirl",
+                                0.0, 1e3, runtime=True)
+
+    def __post_init__(self) -> None:
+        errors = list(validation_errors(self))
+        if errors:
+            raise ValueError("invalid drill-string parameters:\n  " + "\n  ".join(errors))
+
+    def replace(self, **changes: Any) -> "SimParams":
+        """A copy with `changes` applied (validated)."""
+        return dataclasses.replace(self, **changes)
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    """What a front end needs to expose one parameter (ROS parameter, YAML key, CLI option)."""
+
+    name: str
+    kind: type
+    default: Any
+    unit: str
+    doc: str
+    minimum: float | None
+    maximum: float | None
+    choices: tuple[str, ...] | None
+    runtime: bool
+    open_lo: bool
+
+
+def field_specs() -> Iterator[FieldSpec]:
+    """Every parameter of `SimParams` with its type, unit, range and description."""
+    kinds = {"float": float, "int": int, "bool": bool, "str": str}
+    for f in dataclasses.fields(SimParams):
+        md = f.metadata
+        yield FieldSpec(f.name, kinds[f.type], f.default, md["unit"], md["doc"], md["min"],
+                        md["max"], CHOICE_FIELDS.get(f.name), md["runtime"], md["open_lo"])
+
+
+FIELD_SPECS: dict[str, FieldSpec] = {s.name: s for s in field_specs()}
+
+
+def _field_error(spec: FieldSpec, value: Any) -> str | None:
+    unit = f" {spec.unit}" if spec.unit and spec.unit != "1" else ""
+    if spec.kind is bool:
+        return None if isinstance(value, bool) else f"{spec.name} must be true or false, " \
+            f"got {value!r}"
+    if spec.kind is str:
+        if value not in (spec.choices or ()):
+            return f"{spec.name} must be one of {', '.join(spec.choices or ())}; got {value!r}"
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return f"{spec.name} must be a number ({spec.doc}), got {value!r}"
+    if spec.kind is int and int(value) != value:
+        return f"{spec.name} must be a whole number, got {value!r}"
+    if not math.isfinite(value):
+        return f"{spec.name} must be finite, got {value!r}"
+    lo_bad = spec.minimum is not None and (
+        value <= spec.minimum if spec.open_lo else value < spec.minimum)
+    hi_bad = spec.maximum is not None and value > spec.maximum
+    if lo_bad or hi_bad:
+        lo = "(" if spec.open_lo else "["
+        return (f"{spec.name} = {value!r}{unit} is out of range {lo}{spec.minimum}, "
+                f"{spec.maximum}] ({spec.doc})")
+    return None
+
+
+def validation_errors(p: SimParams) -> Iterator[str]:
+    """Every reason why `p` is not a usable parameter set, one message each."""
+    bad_field = False
+    for spec in FIELD_SPECS.values():
+        msg = _field_error(spec, getattr(p, spec.name))
+        if msg:
+            bad_field = True
+            yield msg
+    if bad_field:
+        return
+    if p.D_p2 >= p.D_p1:
+        yield f"pipe inner diameter D_p2 = {p.D_p2} m must be below outer D_p1 = {p.D_p1} m"
+    if p.D_c2 >= p.D_c1:
+        yield f"collar inner diameter D_c2 = {p.D_c2} m must be below outer D_c1 = {p.D_c1} m"
+    if p.D_b <= p.D_p1:
+        yield (f"bit diameter D_b = {p.D_b} m must exceed the pipe outer diameter D_p1 = "
+               f"{p.D_p1} m (no radial clearance, Eq. 1)")
+    if p.bit_law == "switch_friction" and p.axial:
+        yield ("bit_law 'switch_friction' (Eq. 19) has no axial bit-rock force: set axial = "
+               "false, as in Cases I and II")
+    if p.lumped and p.lateral:
+        yield "lumped = true (Cases I, III) has no Disk 1, so lateral must be false"
+
+
+def params_from_mapping(values: Mapping[str, Any], base: SimParams | None = None) -> SimParams:
+    """A `SimParams` from `base` (defaults if None) with the keys of `values` applied.
+
+    Unknown keys and bad values raise ValueError naming every offending key.
+    """
+    unknown = sorted(set(values) - set(FIELD_SPECS))
+    if unknown:
+        raise ValueError(f"unknown parameter(s): {', '.join(unknown)}; known: "
+                         f"{', '.join(FIELD_SPECS)}")
+    coerced = {k: coerce_value(FIELD_SPECS[k], v) for k, v in values.items()}
+    return dataclasses.replace(base or SimParams(), **coerced)
+
+
+def coerce_value(spec: FieldSpec, value: Any) -> Any:
+    """Convert an int to float for float fields and a whole float to int for int fields.
+
+    Other mismatches are left for validation, which names the field.
+    """
+    if spec.kind is float and isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    if spec.kind is int and isinstance(value, float) and value.is_integer():
+        return int(value)
+    return value
+
+
+def parse_assignment(text: str) -> tuple[str, Any]:
+    """Parse a CLI `key=value` into the field name and a value of the field's type."""
+    key, sep, raw = text.partition("=")
+    key, raw = key.strip(), raw.strip()
+    if not sep or not key:
+        raise ValueError(f"expected key=value, got {text!r}")
+    spec = FIELD_SPECS.get(key)
+    if spec is None:
+        raise ValueError(f"unknown parameter {key!r}; see 'drill-sim params'")
+    if spec.kind is bool:
+        lowered = raw.lower()
+        if lowered not in ("true", "false", "1", "0", "yes", "no", "on", "off"):
+            raise ValueError(f"{key} must be true or false, got {raw!r}")
+        return key, lowered in ("true", "1", "yes", "on")
+    if spec.kind is str:
+        return key, raw
+    try:
+        number = float(_eval_pi(raw))
+    except ValueError:
+        raise ValueError(f"{key} must be a number in {spec.unit or 'no unit'}, got {raw!r}")
+    return key, int(number) if spec.kind is int and number.is_integer() else number
+
+
+def _eval_pi(raw: str) -> float:
+    """A float from text, allowing the forms the paper uses: '5*pi/3', '1.5pi', 'pi'."""
+    text = raw.replace(" ", "").lower()
+    if "pi" not in text:
+        return float(text)
+    num, _, den = text.partition("/")
+    coef = num.replace("*pi", "").replace("pi", "")
+    value = float(coef + "1" if coef in ("", "-", "+") else coef) * math.pi
+    return value / float(den) if den else value

@@ -1,0 +1,31 @@
+"""ament_python package set-up: `colcon build` on a ROS 2 install, or pip into a venv."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "drill_sim_ros"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    description="A virtual horizontal-well drilling rig (6-DOF drill-string model) on ROS 2",
+    license="Apache-2.0",
+    packages=find_packages(exclude=["test", "test.*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/config", sorted(glob("config/*.yaml"))),
+        (f"share/{PACKAGE}/msg_docs", sorted(glob("msg_docs/*.md"))),
+    ],
+    python_requires=">=3.10",
+    # rclpy and the message packages come from the ROS distro (or requirements.txt in a venv).
+    install_requires=["setuptools", "numpy>=1.24", "numba>=0.59", "PyYAML>=6"],
+    zip_safe=True,
+    tests_require=["pytest"],
+    entry_points={
+        "console_scripts": [
+            "drill-sim = drill_sim_ros.cli:main",
+        ],
+    },
+)
