@@ -293,18 +293,27 @@ def parse_assignment(text: str) -> tuple[str, Any]:
     if spec.kind is str:
         return key, raw
     try:
-        number = float(_eval_pi(raw))
+        number = parse_number(raw)
     except ValueError:
-        raise ValueError(f"{key} must be a number in {spec.unit or 'no unit'}, got {raw!r}")
+        raise ValueError(f"{key} must be a number{_unit_suffix(spec)}, got {raw!r}")
     return key, int(number) if spec.kind is int and number.is_integer() else number
 
 
-def _eval_pi(raw: str) -> float:
-    """A float from text, allowing the forms the paper uses: '5*pi/3', '1.5pi', 'pi'."""
+def parse_number(raw: str) -> float:
+    """A float from text, allowing the forms the paper uses: '5*pi/3', '1.5pi', 'pi'.
+
+    Raises ValueError for anything else (including non-finite results)."""
     text = raw.replace(" ", "").lower()
     if "pi" not in text:
-        return float(text)
+        value = float(text)
+        if not math.isfinite(value):
+            raise ValueError(f"not a finite number: {raw!r}")
+        return value
     num, _, den = text.partition("/")
     coef = num.replace("*pi", "").replace("pi", "")
     value = float(coef + "1" if coef in ("", "-", "+") else coef) * math.pi
     return value / float(den) if den else value
+
+
+def _unit_suffix(spec: FieldSpec) -> str:
+    return f" in {spec.unit}" if spec.unit and spec.unit != "1" else ""

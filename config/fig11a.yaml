@@ -1,0 +1,9 @@
+# Paper Fig. 11a: preset for `drill-sim run --scenario fig11a`.
+figure: "11a"
+case: IV
+claim: >-
+  Case IV, theta = 4 pi rad/s, e = 0: violent axial and torsional vibration from regeneration alone, bit more than pipe.
+duration: 60  # s of simulated time
+overrides:
+  theta: "4*pi"
+  e: 0.0

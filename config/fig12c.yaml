@@ -1,0 +1,8 @@
+# Paper Fig. 12c: preset for `drill-sim run --scenario fig12c`.
+figure: "12c"
+case: section5
+claim: >-
+  Sec. 5, mu_r = 0.3, theta = 4 pi rad/s: global whirl filling the hole, mostly backward, random collisions (Fig. 13c).
+duration: 60  # s of simulated time
+overrides:
+  theta: "4*pi"

@@ -1,0 +1,8 @@
+# Paper Fig. 7b: preset for `drill-sim run --scenario fig7b`.
+figure: "7b"
+case: I
+claim: >-
+  Case I (Eq. 17), mu_sd = 0.7: typical stick-slip.
+duration: 30  # s of simulated time
+overrides:
+  mu_sd: 0.7

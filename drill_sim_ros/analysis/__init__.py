@@ -1,0 +1,1 @@
+"""Offline analysis: metrics over arrays (no rclpy)."""
