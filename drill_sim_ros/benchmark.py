@@ -1,0 +1,114 @@
+"""`drill-sim bench`: speed, start-up and memory of the kernel, printed as a table.
+
+Measures (Section 5 configuration, the full 6-DOF model with gravity, dt = 1e-5 s):
+- ns/step compiled (best and median of repeats) and with NUMBA_DISABLE_JIT=1 (a subprocess
+  running the same code as plain Python), their ratio, steps/s and the real-time factor;
+- warm start: a fresh interpreter, JIT cache present, from launch to the first step done;
+- memory: resident set size before and after a long simulated run.
+Nothing is asserted: the numbers are for the reader.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+from .model import Simulator, case_params
+
+BENCH_CASE = "section5"
+PURE_PYTHON_STEPS = 20_000
+WARM_START_CODE = (
+    "import time; t0 = time.perf_counter()\n"
+    "from drill_sim_ros.model import Simulator, case_params\n"
+    f"sim = Simulator(case_params({BENCH_CASE!r})); sim.advance(1)\n"
+    "print(time.perf_counter() - t0)\n")
+
+
+def ns_per_step(steps: int, repeats: int = 5) -> list[float]:
+    """ns per step of the compiled kernel over `repeats` runs of `steps` steps."""
+    sim = Simulator(case_params(BENCH_CASE))
+    sim.advance(1000)                                # compile or load the cache
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = sim.advance(steps)
+        times.append((time.perf_counter() - start) * 1e9 / max(result.steps, 1))
+    return times
+
+
+def pure_python_ns_per_step(steps: int = PURE_PYTHON_STEPS) -> float:
+    """ns per step of the same kernel with the JIT disabled, in a subprocess."""
+    code = ("import time\nfrom drill_sim_ros.model import Simulator, case_params\n"
+            f"sim = Simulator(case_params({BENCH_CASE!r})); sim.advance(100)\n"
+            f"t0 = time.perf_counter(); r = sim.advance({steps})\n"
+            "print((time.perf_counter() - t0) * 1e9 / r.steps)\n")
+    env = dict(os.environ, NUMBA_DISABLE_JIT="1")
+    out = subprocess.run([sys.executable, "-c", code], env=env, check=True,
+                         capture_output=True, text=True)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def warm_start_seconds() -> tuple[float, float]:
+    """(seconds from launching a fresh interpreter to the first step, of which in-process
+    import and first step); the JIT cache was filled by the caller."""
+    start = time.perf_counter()
+    out = subprocess.run([sys.executable, "-c", WARM_START_CODE], check=True,
+                         capture_output=True, text=True)
+    total = time.perf_counter() - start
+    return total, float(out.stdout.strip().splitlines()[-1])
+
+
+def rss_bytes() -> int:
+    """Resident set size of this process (Linux /proc)."""
+    with open("/proc/self/statm") as fh:
+        return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def memory_over(hours: float, chunk_steps: int = 1_000_000) -> tuple[int, int, int, float]:
+    """(RSS before, RSS after, profile bytes, wall s) over `hours` of simulated time."""
+    sim = Simulator(case_params(BENCH_CASE))
+    sim.advance(1000)
+    before = rss_bytes()
+    start = time.perf_counter()
+    total = int(round(hours * 3600 / sim.params.dt))
+    done = 0
+    while done < total:
+        result = sim.advance(min(chunk_steps, total - done))
+        done += result.steps
+        if not result.ok:
+            raise RuntimeError(result.message)
+    return before, rss_bytes(), sim.profile_memory_bytes(), time.perf_counter() - start
+
+
+def run_benchmarks(memory_hours: float = 1.0, steps: int = 2_000_000) -> int:
+    dt = case_params(BENCH_CASE).dt
+    jit = ns_per_step(steps)
+    best, median = min(jit), statistics.median(jit)
+    pure = pure_python_ns_per_step()
+    warm_total, warm_inside = warm_start_seconds()
+    rows = [
+        ("configuration", f"{BENCH_CASE} (full 6-DOF, gravity), dt = {dt:g} s, 1 core"),
+        ("compiled kernel", f"{best:.1f} ns/step best, {median:.1f} median of {len(jit)} x "
+                            f"{steps:,} steps"),
+        ("steps per second", f"{1e9 / best:,.0f}"),
+        ("real-time factor", f"{dt * 1e9 / best:,.0f} (best), {dt * 1e9 / median:,.0f} "
+                             "(median)"),
+        ("JIT disabled (same code)", f"{pure:,.0f} ns/step ({PURE_PYTHON_STEPS:,} steps)"),
+        ("speed-up of the JIT", f"{pure / best:,.0f} x"),
+        ("warm start to first step", f"{warm_total:.2f} s from launch ({warm_inside:.2f} s "
+                                     "import + set-up + first step)"),
+    ]
+    if memory_hours > 0:
+        before, after, profile, wall = memory_over(memory_hours)
+        rows.append((f"memory over {memory_hours:g} h simulated",
+                     f"RSS {before / 2**20:.1f} MiB before, {after / 2**20:.1f} MiB after "
+                     f"({(after - before) / 2**10:+.0f} KiB); delay profile {profile:,} "
+                     f"bytes; {wall:.0f} s wall"))
+    width = max(len(r[0]) for r in rows)
+    print("drill-sim bench")
+    for label, value in rows:
+        print(f"  {label:<{width}}  {value}")
+    return 0

@@ -1,0 +1,41 @@
+"""One-way layering: model/ imports only numpy, numba and the standard library (never rclpy);
+analysis/ and the offline tools import no rclpy either."""
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+PACKAGE = Path(__file__).resolve().parent.parent / "drill_sim_ros"
+MODEL_ALLOWED = {"numpy", "numba"}
+
+
+def imported_roots(path: Path) -> set[str]:
+    roots = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            roots.update(alias.name.split(".")[0] for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            roots.add(node.module.split(".")[0])
+    return roots
+
+
+def test_model_imports_only_numpy_numba_and_stdlib():
+    stdlib = set(sys.stdlib_module_names)
+    for path in sorted((PACKAGE / "model").glob("*.py")):
+        foreign = imported_roots(path) - stdlib - MODEL_ALLOWED
+        assert not foreign, f"{path.name} imports {sorted(foreign)}"
+
+
+def test_offline_layers_import_no_rclpy():
+    for sub in ("model", "analysis"):
+        for path in sorted((PACKAGE / sub).glob("*.py")):
+            assert "rclpy" not in imported_roots(path), path
+
+
+def test_importing_model_and_cli_loads_no_rclpy():
+    code = ("import sys, drill_sim_ros.model, drill_sim_ros.cli, drill_sim_ros.analysis.metrics;"
+            "print('rclpy' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, cwd=PACKAGE.parent)
+    assert out.stdout.strip() == "False"
