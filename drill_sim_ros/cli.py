@@ -75,6 +75,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             return command_params()
         from .benchmark import run_benchmarks
         return run_benchmarks(memory_hours=args.memory_hours, steps=args.steps)
+    except BrokenPipeError:             # output piped into head or less and closed early
+        sys.stderr.close()
+        return 0
     except (ScenarioError, ValueError, FileExistsError, OSError) as exc:
         print(f"drill-sim: error: {exc}", file=sys.stderr)
         return 2

@@ -23,7 +23,7 @@ class Trace:
     data: np.ndarray
     result: StepResult
     stats: RunningStats
-    wall_time: float          # s spent stepping
+    wall_time: float          # s spent stepping (compilation excluded)
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.data[:, L.SAMPLE_FIELDS.index(name)]
@@ -56,6 +56,7 @@ def simulate(params: SimParams, duration: float, sample_dt: float = 1e-3,
     if not (sample_dt >= params.dt and math.isfinite(sample_dt)):
         raise ValueError(f"sample_dt must be at least dt = {params.dt} s, got {sample_dt!r}")
     sim = Simulator(params)
+    sim.warm_up()
     n_total = int(round(duration / params.dt))
     decimation = max(1, int(round(sample_dt / params.dt)))
     trace = np.zeros((n_total // decimation + 1, L.N_SAMPLE))

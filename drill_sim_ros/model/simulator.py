@@ -178,6 +178,12 @@ class Simulator:
         self._refresh_latest()
         return StepResult(done, self._status, self.status_message())
 
+    def warm_up(self) -> None:
+        """Compile the kernel (or load it from the cache) without stepping, so that the first
+        `advance` runs at full speed."""
+        advance(self._s, self._kparams, self._theta_chunk(1), self._v0, self._w0, 0,
+                self._ring_z, self._ring_t, self._meta, self._stats, self._no_trace, 0, 0)
+
     def _theta_chunk(self, n: int) -> np.ndarray:
         amp = self._inputs["theta_amp"]
         if amp == 0.0:
