@@ -26,6 +26,7 @@ setup(
     entry_points={
         "console_scripts": [
             "drill-sim = drill_sim_ros.cli:main",
+            "sim_node = drill_sim_ros.ros.sim_node:main",
         ],
     },
 )

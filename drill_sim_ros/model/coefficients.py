@@ -124,7 +124,8 @@ def kernel_param_values(p: SimParams) -> dict[str, float]:
         integrator=float(L.INTEGRATOR_EULER if p.integrator == "euler"
                          else L.INTEGRATOR_SEMI_IMPLICIT),
         keep_surface=float(p.bounce_keeps_rock_surface), profile_nodes=float(p.profile_nodes),
-        profile_dphi=2 * math.pi / (p.n_blades * p.profile_nodes))
+        profile_dphi=2 * math.pi / (p.n_blades * p.profile_nodes),
+        profile_inv_dphi=p.n_blades * p.profile_nodes / (2 * math.pi))
     return values
 
 

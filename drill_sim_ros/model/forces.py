@@ -37,8 +37,9 @@ def wall_contact(x1, y1, vx1, vy1, w1, p):
     delta = beta - p[P_CLEAR]
     if delta <= 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, delta
-    cos_psi = x1 / beta
-    sin_psi = y1 / beta
+    inv_beta = 1.0 / beta
+    cos_psi = x1 * inv_beta
+    sin_psi = y1 * inv_beta
     v_n = vx1 * cos_psi + vy1 * sin_psi                                  # Eq. 7
     f_n = p[P_KP] * delta + p[P_CP] * v_n                                # Eq. 6
     if f_n < 0.0:

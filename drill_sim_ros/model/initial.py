@@ -119,17 +119,13 @@ def rest_state(p: SimParams) -> np.ndarray:
 def initial_profile(p: SimParams, s: np.ndarray, d0: float, theta0: float,
                     ring_z: np.ndarray, ring_t: np.ndarray, meta: np.ndarray) -> None:
     """Fill the bottom-hole profile behind the bit: the surface cut at depth d0 by a bit that
-    turned at theta0 (flat, d = 0, when d0 = 0 or the bit is at rest)."""
+    turned at theta0 (flat when d0 = 0; all node times 0 when the bit is at rest)."""
     dphi = 2 * math.pi / (p.n_blades * p.profile_nodes)
     phi2, z2 = s[L.S_PHI2], s[L.S_Z2]
     k_last = math.floor(phi2 / dphi)
     size = ring_z.shape[0]
     ks = np.arange(k_last - size + 1, k_last + 1)
     behind = phi2 - ks * dphi                           # rad behind the bit, >= 0
-    if d0 > 0.0 and theta0 > 0.0:
-        ring_z[ks % size] = z2 - behind * (d0 / (2 * math.pi))
-        ring_t[ks % size] = -behind / theta0
-    else:
-        ring_z[ks % size] = z2
-        ring_t[ks % size] = 0.0
+    ring_z[ks % size] = z2 - behind * (max(d0, 0.0) / (2 * math.pi))
+    ring_t[ks % size] = -behind / theta0 if theta0 > 0.0 else 0.0
     meta[L.M_KLAST] = float(k_last)

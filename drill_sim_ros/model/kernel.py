@@ -19,7 +19,7 @@ from .forces import cutting_bit, switch_friction_bit, wall_contact
 from .layout import (
     BIT_LAW_SWITCH, D_DELAY, D_DOC, D_F1X, D_F1Y, D_FN, D_FT, D_HOOK, D_MODE, D_PEN, D_PSI,
     D_PSIDOT, D_T1, D_TB, D_THETA, D_TSURF, D_V0, D_W0, D_WB, INTEGRATOR_EULER, M_KLAST,
-    N_STATE, P_AXIAL, P_BITLAW, P_CA, P_CB, P_CLEAR, P_CT, P_DPHI, P_DT, P_ECC, P_FLAT,
+    N_STATE, P_AXIAL, P_BITLAW, P_CA, P_CB, P_CLEAR, P_CT, P_DPHI, P_DT, P_INV_DPHI, P_ECC, P_FLAT,
     P_INTEG, P_INV_J1, P_INV_J2, P_INV_M1, P_INV_M2, P_KA, P_KB, P_KEEPSURF, P_KT,
     P_LATERAL, P_LUMPED,
     P_MAXPEN, P_MAXV, P_MAXW, P_NBL, P_NODES, P_WHIRLMIN, STATUS_NON_FINITE, STATUS_OK,
@@ -42,7 +42,7 @@ def profile_lookup(ring_z, ring_t, k_last, phi2, p):
     so the queried angle lies between nodes k_last - K and k_last - K + 1. Returns (z (m),
     t (s)): the depth of cut is N (z2 - z) (Eq. 12), the delay t_n = t_now - t (Eq. 13).
     """
-    frac = min(max(phi2 / p[P_DPHI] - k_last, 0.0), 1.0)
+    frac = min(max(phi2 * p[P_INV_DPHI] - k_last, 0.0), 1.0)
     mask = ring_z.shape[0] - 1
     j = int(k_last) - int(p[P_NODES])
     i0 = j & mask
@@ -57,7 +57,7 @@ def profile_record(ring_z, ring_t, k_last, phi_old, phi_new, z_old, z_new, t_old
     linearly within the step; return the new k_last. With keep_surface a node never rises
     above the surface the previous blade left at that angle (bit off bottom)."""
     dphi = p[P_DPHI]
-    k_new = math.floor(phi_new / dphi)
+    k_new = math.floor(phi_new * p[P_INV_DPHI])
     if k_new <= k_last:
         return k_last
     mask = ring_z.shape[0] - 1

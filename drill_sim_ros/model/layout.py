@@ -62,7 +62,7 @@ KERNEL_PARAM_FIELDS = (
     "mu_sd", "D_v", "gamma_b", "v_f", "D_z",
     "dt", "max_penetration", "max_angular_speed", "max_linear_speed", "whirl_speed_min",
     "lumped", "lateral", "axial", "bit_law", "integrator", "keep_surface",
-    "profile_nodes", "profile_dphi",
+    "profile_nodes", "profile_dphi", "profile_inv_dphi",
 )
 (P_INV_M1, P_INV_M2, P_INV_J1, P_INV_J2, P_ECC, P_KA, P_KB, P_KT, P_CA, P_CB, P_CT, P_FLAT,
  P_KP, P_CP, P_FSCALE, P_MUR, P_RP, P_CLEAR,
@@ -70,7 +70,7 @@ KERNEL_PARAM_FIELDS = (
  P_MUSD, P_DV, P_GAMMAB, P_VF, P_DZ,
  P_DT, P_MAXPEN, P_MAXW, P_MAXV, P_WHIRLMIN,
  P_LUMPED, P_LATERAL, P_AXIAL, P_BITLAW, P_INTEG, P_KEEPSURF,
- P_NODES, P_DPHI) = range(len(KERNEL_PARAM_FIELDS))
+ P_NODES, P_DPHI, P_INV_DPHI) = range(len(KERNEL_PARAM_FIELDS))
 N_KERNEL_PARAMS = len(KERNEL_PARAM_FIELDS)
 
 BIT_LAW_CUTTING = 0

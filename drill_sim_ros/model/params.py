@@ -12,27 +12,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, field
-from typing import Any, Iterator, Mapping
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from typing import Any
 
-CHOICE_FIELDS: dict[str, tuple[str, ...]] = {
-    "bit_law": ("cutting", "switch_friction"),
-    "integrator": ("semi_implicit", "euler"),
-    "initial_state": ("steady", "rest"),
-    "stiffness_source": ("table2", "geometry"),
-    "friction_steepness": ("divide", "multiply"),
-}
+from .fields import (FieldSpec, coerce_value, field_errors, field_specs, param_field,
+                     parse_assignment_for, parse_number)
 
-
-def _p(default: Any, unit: str, doc: str, lo: float | None = None, hi: float | None = None,
-       *, open_lo: bool = False, runtime: bool = False) -> Any:
-    """A parameter field with its unit, description and valid closed range [lo, hi].
-
-    `open_lo` makes the lower bound exclusive (x > lo); `runtime` marks parameters whose change
-    while the simulation runs has a physical meaning (friction, inputs, tolerances).
-    """
-    return field(default=default, metadata={
-        "unit": unit, "doc": doc, "min": lo, "max": hi, "open_lo": open_lo, "runtime": runtime})
+_p = param_field
 
 
 @dataclass(frozen=True)
@@ -125,11 +112,14 @@ class SimParams:
     gravity: bool = _p(True, "", "gravity m1 g and buoyancy F_u on Disk 1 (off in Sec. 4, "
                        "on in Sec. 5)")
     bit_law: str = _p("cutting", "", "bit-rock law: 'cutting' (Eqs. 12-16, five modes) or "
-                      "'switch_friction' (Eq. 19, Cases I-II)")
+                      "'switch_friction' (Eq. 19, Cases I-II)",
+                      choices=("cutting", "switch_friction"))
     stiffness_source: str = _p("table2", "", "'table2': masses and stiffnesses as printed "
-                               "(the figures); 'geometry': from Table 1 by Eqs. 26, 37")
+                               "(the figures); 'geometry': from Table 1 by Eqs. 26, 37",
+                               choices=("table2", "geometry"))
     friction_steepness: str = _p("divide", "", "Eq. 9 argument: 'divide' v_r/chi as printed, "
-                                 "or 'multiply' v_r*chi (the reading the text suggests)")
+                                 "or 'multiply' v_r*chi (the reading the text suggests)",
+                                 choices=("divide", "multiply"))
     bounce_keeps_rock_surface: bool = _p(False, "", "False: Eq. 12 literally (the profile is "
                                          "the bit's past z2); True: during bit bounce the rock "
                                          "surface stays where the previous blade cut it")
@@ -149,8 +139,9 @@ class SimParams:
     # --- Numerics ---------------------------------------------------------------------------
     dt: float = _p(1e-5, "s", "integration step (paper: 1e-5 to 1e-4)", 0.0, 1e-2, open_lo=True)
     integrator: str = _p("semi_implicit", "", "'semi_implicit' (symplectic) Euler or 'euler' "
-                         "(Euler forward, Appendix B)")
-    initial_state: str = _p("steady", "", "'steady' drilling at the t=0 inputs, or 'rest'")
+                         "(Euler forward, Appendix B)", choices=("semi_implicit", "euler"))
+    initial_state: str = _p("steady", "", "'steady' drilling at the t=0 inputs, or 'rest'",
+                            choices=("steady", "rest"))
     profile_nodes: int = _p(4096, "1", "angle-grid nodes per blade sector 2pi/N for the "
                             "bottom-hole profile (delay, Eq. 13)", 16, 1 << 20)
     max_penetration: float = _p(0.25, "m", "health limit: wall penetration beyond which the "
@@ -169,73 +160,19 @@ class SimParams:
         if errors:
             raise ValueError("invalid drill-string parameters:\n  " + "\n  ".join(errors))
 
-    def replace(self, **changes: Any) -> "SimParams":
+    def replace(self, **changes: Any) -> SimParams:
         """A copy with `changes` applied (validated)."""
         return dataclasses.replace(self, **changes)
 
 
-@dataclass(frozen=True)
-class FieldSpec:
-    """What a front end needs to expose one parameter (ROS parameter, YAML key, CLI option)."""
-
-    name: str
-    kind: type
-    default: Any
-    unit: str
-    doc: str
-    minimum: float | None
-    maximum: float | None
-    choices: tuple[str, ...] | None
-    runtime: bool
-    open_lo: bool
-
-
-def field_specs() -> Iterator[FieldSpec]:
-    """Every parameter of `SimParams` with its type, unit, range and description."""
-    kinds = {"float": float, "int": int, "bool": bool, "str": str}
-    for f in dataclasses.fields(SimParams):
-        md = f.metadata
-        yield FieldSpec(f.name, kinds[f.type], f.default, md["unit"], md["doc"], md["min"],
-                        md["max"], CHOICE_FIELDS.get(f.name), md["runtime"], md["open_lo"])
-
-
-FIELD_SPECS: dict[str, FieldSpec] = {s.name: s for s in field_specs()}
-
-
-def _field_error(spec: FieldSpec, value: Any) -> str | None:
-    unit = f" {spec.unit}" if spec.unit and spec.unit != "1" else ""
-    if spec.kind is bool:
-        return None if isinstance(value, bool) else f"{spec.name} must be true or false, " \
-            f"got {value!r}"
-    if spec.kind is str:
-        if value not in (spec.choices or ()):
-            return f"{spec.name} must be one of {', '.join(spec.choices or ())}; got {value!r}"
-        return None
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        return f"{spec.name} must be a number ({spec.doc}), got {value!r}"
-    if spec.kind is int and int(value) != value:
-        return f"{spec.name} must be a whole number, got {value!r}"
-    if not math.isfinite(value):
-        return f"{spec.name} must be finite, got {value!r}"
-    lo_bad = spec.minimum is not None and (
-        value <= spec.minimum if spec.open_lo else value < spec.minimum)
-    hi_bad = spec.maximum is not None and value > spec.maximum
-    if lo_bad or hi_bad:
-        lo = "(" if spec.open_lo else "["
-        return (f"{spec.name} = {value!r}{unit} is out of range {lo}{spec.minimum}, "
-                f"{spec.maximum}] ({spec.doc})")
-    return None
+FIELD_SPECS: dict[str, FieldSpec] = {s.name: s for s in field_specs(SimParams)}
 
 
 def validation_errors(p: SimParams) -> Iterator[str]:
     """Every reason why `p` is not a usable parameter set, one message each."""
-    bad_field = False
-    for spec in FIELD_SPECS.values():
-        msg = _field_error(spec, getattr(p, spec.name))
-        if msg:
-            bad_field = True
-            yield msg
-    if bad_field:
+    bad_fields = list(field_errors(p, FIELD_SPECS))
+    yield from bad_fields
+    if bad_fields:
         return
     if p.D_p2 >= p.D_p1:
         yield f"pipe inner diameter D_p2 = {p.D_p2} m must be below outer D_p1 = {p.D_p1} m"
@@ -264,56 +201,10 @@ def params_from_mapping(values: Mapping[str, Any], base: SimParams | None = None
     return dataclasses.replace(base or SimParams(), **coerced)
 
 
-def coerce_value(spec: FieldSpec, value: Any) -> Any:
-    """Convert an int to float for float fields and a whole float to int for int fields.
-
-    Other mismatches are left for validation, which names the field.
-    """
-    if spec.kind is float and isinstance(value, int) and not isinstance(value, bool):
-        return float(value)
-    if spec.kind is int and isinstance(value, float) and value.is_integer():
-        return int(value)
-    return value
-
-
 def parse_assignment(text: str) -> tuple[str, Any]:
-    """Parse a CLI `key=value` into the field name and a value of the field's type."""
-    key, sep, raw = text.partition("=")
-    key, raw = key.strip(), raw.strip()
-    if not sep or not key:
-        raise ValueError(f"expected key=value, got {text!r}")
-    spec = FIELD_SPECS.get(key)
-    if spec is None:
-        raise ValueError(f"unknown parameter {key!r}; see 'drill-sim params'")
-    if spec.kind is bool:
-        lowered = raw.lower()
-        if lowered not in ("true", "false", "1", "0", "yes", "no", "on", "off"):
-            raise ValueError(f"{key} must be true or false, got {raw!r}")
-        return key, lowered in ("true", "1", "yes", "on")
-    if spec.kind is str:
-        return key, raw
-    try:
-        number = parse_number(raw)
-    except ValueError:
-        raise ValueError(f"{key} must be a number{_unit_suffix(spec)}, got {raw!r}")
-    return key, int(number) if spec.kind is int and number.is_integer() else number
+    """Parse a CLI `key=value` for a SimParams field into its name and a typed value."""
+    return parse_assignment_for(text, FIELD_SPECS, "see 'drill-sim params'")
 
 
-def parse_number(raw: str) -> float:
-    """A float from text, allowing the forms the paper uses: '5*pi/3', '1.5pi', 'pi'.
-
-    Raises ValueError for anything else (including non-finite results)."""
-    text = raw.replace(" ", "").lower()
-    if "pi" not in text:
-        value = float(text)
-        if not math.isfinite(value):
-            raise ValueError(f"not a finite number: {raw!r}")
-        return value
-    num, _, den = text.partition("/")
-    coef = num.replace("*pi", "").replace("pi", "")
-    value = float(coef + "1" if coef in ("", "-", "+") else coef) * math.pi
-    return value / float(den) if den else value
-
-
-def _unit_suffix(spec: FieldSpec) -> str:
-    return f" in {spec.unit}" if spec.unit and spec.unit != "1" else ""
+__all__ = ["FIELD_SPECS", "FieldSpec", "SimParams", "field_specs", "params_from_mapping",
+           "parse_assignment", "parse_number", "validation_errors"]

@@ -13,7 +13,6 @@ unhealthy the simulator refuses to step until `reset()`.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -24,6 +23,7 @@ from . import layout as L
 from .coefficients import pack_kernel_params
 from .initial import initial_profile, rest_state, steady_state
 from .kernel import advance, sample_now
+from .fields import field_error
 from .params import FIELD_SPECS, SimParams
 
 CHUNK_STEPS = 16384
@@ -77,6 +77,8 @@ def _empty_stats() -> np.ndarray:
 class Simulator:
     """Drill-string model state with a small stepping API (see module docstring)."""
 
+    sample_fields = L.SAMPLE_FIELDS
+
     def __init__(self, params: SimParams) -> None:
         self._params = params
         self._kparams = pack_kernel_params(params)
@@ -118,10 +120,13 @@ class Simulator:
         (rad/s), block velocity v0 (m/s) or weight on bit w0 (N) from the next step on.
         Values are checked against the parameter ranges; a bad one raises ValueError and
         changes nothing."""
-        changes = {k: v for k, v in dict(theta=theta, v0=v0, w0=w0, theta_amp=theta_amp,
-                                          theta_freq=theta_freq).items() if v is not None}
-        dataclasses.replace(self._params, **{k: float(v) for k, v in changes.items()})
-        self._inputs.update({k: float(v) for k, v in changes.items()})
+        changes = {k: float(v) for k, v in (("theta", theta), ("v0", v0), ("w0", w0),
+                                             ("theta_amp", theta_amp),
+                                             ("theta_freq", theta_freq)) if v is not None}
+        errors = [e for e in (field_error(FIELD_SPECS[k], v) for k, v in changes.items()) if e]
+        if errors:
+            raise ValueError("; ".join(errors))
+        self._inputs.update(changes)
         self._v0[0] = self._inputs["v0"]
         self._w0[0] = self._inputs["w0"]
 

@@ -1,0 +1,24 @@
+# sim_node defaults, generated from drill_sim_ros.rig.settings.RigSettings
+# (python -m drill_sim_ros.ros.parameters > config/sim_node.yaml).
+# Model parameters go under model: (see 'drill-sim params'); they override the
+# scenario preset. Example: model: {mu_r: 0.6, theta: 9.4}
+sim_node:
+  ros__parameters:
+    scenario: "fig12b"  # start from this paper preset (see drill-sim scenarios); empty: the model's own defaults
+    timer_period: 0.01  # wall-clock period of the stepping timer (steady clock) [s]
+    real_time_factor: 1.0  # simulated seconds per wall second; 0 runs as fast as possible
+    max_backlog: 0.1  # wall time the simulation may fall behind before the backlog is dropped (and counted) [s]
+    publish_rate: 100.0  # rate of the mwd/ and surface/ topics, in simulated time [Hz]
+    status_rate: 1.0  # rate at which the latched status/ flags are repeated (they are also sent on every change) [Hz]
+    flag_window: 5.0  # simulated time over which stick-slip, bounce and whirl flags look back [s]
+    publish_clock: true  # publish /clock (rosgraph_msgs/Clock) in simulated time
+    status_line: true  # print a live status line when stdout is a terminal
+    command_timeout: 1.0  # commands with an older stamp are refused; after the first valid command, none for this long trips the watchdog (safe state); 0 disables both [s]
+    limits:
+      min_top_drive_speed: 0.0  # lowest accepted top-drive speed command [rad/s]
+      max_top_drive_speed: 30.0  # highest accepted top-drive speed command [rad/s]
+      min_block_velocity: -0.5  # lowest accepted block velocity V0 (negative pulls out of hole) [m/s]
+      max_block_velocity: 0.05  # highest accepted block velocity V0 [m/s]
+      max_wob: 200000.0  # highest accepted weight on bit W0 [N]
+      max_speed_rate: 5.0  # top-drive acceleration limit: a speed step becomes a ramp [rad/s^2]
+      max_wob_rate: 50000.0  # weight-on-bit rate limit [N/s]

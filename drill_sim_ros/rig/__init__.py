@@ -1,0 +1,1 @@
+"""The virtual rig around the model: settings, command gate, flags, pacing (no rclpy)."""

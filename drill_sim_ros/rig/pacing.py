@@ -1,0 +1,59 @@
+"""Real-time pacing: how many steps a timer tick owes, with a bounded backlog.
+
+At a real-time factor r > 0 each tick owes r times the wall time since the previous tick, in
+whole steps of dt (the remainder carries over). When the simulation has fallen behind by more
+than `max_backlog` wall seconds (a slow tick, a paused process), the excess is dropped and
+counted instead of being caught up: the simulation never spirals. At r = 0 (free run) a tick
+owes as many steps as fit in its compute budget, decided by the caller.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass
+class PacerStats:
+    ticks: int = 0
+    overruns: int = 0            # ticks whose work took longer than the timer period
+    backlog_drops: int = 0       # times the backlog was dropped
+    dropped_sim_time: float = 0.0   # simulated seconds skipped by drops
+
+
+class Pacer:
+    def __init__(self, dt: float, real_time_factor: float, max_backlog: float,
+                 timer_period: float) -> None:
+        self.dt = dt
+        self.real_time_factor = real_time_factor
+        self.max_backlog = max_backlog
+        self.timer_period = timer_period
+        self.owed = 0.0               # simulated seconds not yet stepped
+        self.stats = PacerStats()
+        self._last_wall: float | None = None
+
+    def steps_for_tick(self, wall_now: float) -> int:
+        """Steps owed at wall time `wall_now` (s, monotonic); 0 on the first tick."""
+        self.stats.ticks += 1
+        last, self._last_wall = self._last_wall, wall_now
+        if last is None or self.real_time_factor <= 0:
+            return 0
+        self.owed += (wall_now - last) * self.real_time_factor
+        limit = (self.max_backlog + self.timer_period) * self.real_time_factor
+        if self.owed > limit:
+            keep = self.timer_period * self.real_time_factor
+            self.stats.backlog_drops += 1
+            self.stats.dropped_sim_time += self.owed - keep
+            self.owed = keep
+        steps = int(self.owed / self.dt)
+        self.owed -= steps * self.dt
+        return steps
+
+    def record_work(self, seconds: float) -> None:
+        """How long the tick's work took (wall s): counts an overrun past the timer period."""
+        if seconds > self.timer_period:
+            self.stats.overruns += 1
+
+    def pause(self) -> None:
+        """Forget the wall time while paused, so resuming owes nothing."""
+        self._last_wall = None
+        self.owed = 0.0

@@ -1,0 +1,89 @@
+"""Settings of the virtual rig around the model: real-time pacing, publishing, command limits.
+
+Declared like `SimParams` (unit, range and description per field), so the node's ROS
+parameters, `config/sim_node.yaml` and the docs derive from this one declaration. ROS names
+use dots for the groups: `limits_max_wob` here is `limits.max_wob` on ROS.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+from ..model.fields import FieldSpec, field_errors, field_specs, param_field
+
+_p = param_field
+
+
+@dataclass(frozen=True)
+class RigSettings:
+    """How sim_node runs the model, publishes and accepts commands."""
+
+    scenario: str = _p("fig12b", "", "start from this paper preset (see drill-sim "
+                       "scenarios); empty: the model's own defaults")
+    timer_period: float = _p(0.01, "s", "wall-clock period of the stepping timer (steady "
+                             "clock)", 1e-4, 1.0)
+    real_time_factor: float = _p(1.0, "1", "simulated seconds per wall second; 0 runs as fast "
+                                 "as possible", 0.0, 1000.0, runtime=True)
+    max_backlog: float = _p(0.1, "s", "wall time the simulation may fall behind before the "
+                            "backlog is dropped (and counted)", 0.0, 10.0, open_lo=True,
+                            runtime=True)
+    publish_rate: float = _p(100.0, "Hz", "rate of the mwd/ and surface/ topics, in simulated "
+                             "time", 0.0, 1e4, open_lo=True)
+    status_rate: float = _p(1.0, "Hz", "rate at which the latched status/ flags are repeated "
+                            "(they are also sent on every change)", 0.0, 100.0, open_lo=True)
+    flag_window: float = _p(5.0, "s", "simulated time over which stick-slip, bounce and whirl "
+                            "flags look back", 0.0, 600.0, open_lo=True, runtime=True)
+    publish_clock: bool = _p(True, "", "publish /clock (rosgraph_msgs/Clock) in simulated "
+                             "time")
+    status_line: bool = _p(True, "", "print a live status line when stdout is a terminal")
+    command_timeout: float = _p(1.0, "s", "commands with an older stamp are refused; after the "
+                                "first valid command, none for this long trips the watchdog "
+                                "(safe state); 0 disables both", 0.0, 3600.0, runtime=True)
+    limits_min_top_drive_speed: float = _p(0.0, "rad/s", "lowest accepted top-drive speed "
+                                           "command", -100.0, 100.0, runtime=True)
+    limits_max_top_drive_speed: float = _p(30.0, "rad/s", "highest accepted top-drive speed "
+                                           "command", 0.0, 100.0, runtime=True)
+    limits_min_block_velocity: float = _p(-0.5, "m/s", "lowest accepted block velocity V0 "
+                                          "(negative pulls out of hole)", -1.0, 1.0,
+                                          runtime=True)
+    limits_max_block_velocity: float = _p(0.05, "m/s", "highest accepted block velocity V0",
+                                          -1.0, 1.0, runtime=True)
+    limits_max_wob: float = _p(200e3, "N", "highest accepted weight on bit W0", 0.0, 1e7,
+                               runtime=True)
+    limits_max_speed_rate: float = _p(5.0, "rad/s^2", "top-drive acceleration limit: a speed "
+                                      "step becomes a ramp", 0.0, 1e4, open_lo=True,
+                                      runtime=True)
+    limits_max_wob_rate: float = _p(50e3, "N/s", "weight-on-bit rate limit", 0.0, 1e9,
+                                    open_lo=True, runtime=True)
+
+    def __post_init__(self) -> None:
+        errors = list(field_errors(self, RIG_SPECS))
+        if self.limits_min_top_drive_speed > self.limits_max_top_drive_speed:
+            errors.append("limits.min_top_drive_speed is above limits.max_top_drive_speed")
+        if self.limits_min_block_velocity > self.limits_max_block_velocity:
+            errors.append("limits.min_block_velocity is above limits.max_block_velocity")
+        if errors:
+            raise ValueError("invalid rig settings:\n  " + "\n  ".join(errors))
+
+    def replace(self, **changes: Any) -> RigSettings:
+        return dataclasses.replace(self, **changes)
+
+
+RIG_SPECS: dict[str, FieldSpec] = {s.name: s for s in field_specs(RigSettings)}
+GROUPS = ("limits",)
+
+
+def ros_name(field_name: str) -> str:
+    """The ROS parameter name of a settings field: limits_max_wob -> limits.max_wob."""
+    for group in GROUPS:
+        if field_name.startswith(group + "_"):
+            return f"{group}.{field_name[len(group) + 1:]}"
+    return field_name
+
+
+def field_name(ros_parameter: str) -> str:
+    """The settings field of a ROS parameter name (inverse of ros_name)."""
+    return ros_parameter.replace(".", "_", 1) if ros_parameter.startswith(GROUPS) else \
+        ros_parameter
