@@ -118,7 +118,12 @@ def parse_number(raw: str) -> float:
     num, _, den = text.partition("/")
     coef = num.replace("*pi", "").replace("pi", "")
     value = float(coef + "1" if coef in ("", "-", "+") else coef) * math.pi
-    return value / float(den) if den else value
+    if not den:
+        return value
+    divisor = float(den)
+    if divisor == 0.0 or not math.isfinite(divisor):
+        raise ValueError(f"not a finite number: {raw!r}")
+    return value / divisor
 
 
 def parse_assignment_for(text: str, specs: Mapping[str, FieldSpec], hint: str

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+STEP_ROUNDING = 1e-6   # a step owed to within this fraction counts (0.01 / 1e-5 = 999.99...)
+
 
 @dataclass
 class PacerStats:
@@ -44,7 +46,7 @@ class Pacer:
             self.stats.backlog_drops += 1
             self.stats.dropped_sim_time += self.owed - keep
             self.owed = keep
-        steps = int(self.owed / self.dt)
+        steps = int(self.owed / self.dt + STEP_ROUNDING)
         self.owed -= steps * self.dt
         return steps
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import math
+import os
 
 import numpy as np
 import pytest
@@ -20,6 +21,12 @@ from drill_sim_ros.model.run import simulate
 from drill_sim_ros.scenarios import load_scenario
 
 
+# Robustness check: DRILL_SIM_CLAIMS_PROFILE_NODES=4000 pytest ... reruns every claim with a
+# profile grid that changes nothing but the interpolation error, which is enough to send a
+# chaotic run onto another trajectory. Claims that hold only for some grids are tested on an
+# ensemble (ENSEMBLE_NODES) instead of a single run.
+PROFILE_NODES = int(os.environ.get("DRILL_SIM_CLAIMS_PROFILE_NODES", "4096"))
+ENSEMBLE_NODES = (4096, 4000, 4200, 3900)
 FORCING_PERIODS = 8   # longest period, in forcing periods, still counted as periodic
 PEAK_PERIODS = 40     # likewise in successive bit-speed peaks (constant top-drive speed)
 
@@ -30,7 +37,8 @@ def run_preset(name: str, duration: float | None = None, skip: float | None = No
     """Metrics of a preset over t >= skip (default: the last three quarters, at most
     10 s of start-up; 60 s for runs of 100 s or more), plus a periodicity residual."""
     scenario = load_scenario(name)
-    params = scenario.params.replace(**overrides) if overrides else scenario.params
+    overrides.setdefault("profile_nodes", PROFILE_NODES)
+    params = scenario.params.replace(**overrides)
     duration = duration or scenario.duration
     if skip is None:
         skip = 60.0 if duration >= 100 else min(10.0, duration / 4)
@@ -46,6 +54,8 @@ def run_preset(name: str, duration: float | None = None, skip: float | None = No
         peaks = local_maxima(series["phi2_dot"])
         metrics["periodicity"] = periodicity_residual(peaks, bit_range, PEAK_PERIODS)
     metrics["bit_speed_range"] = bit_range
+    clearance = (params.D_b - params.D_p1) / 2
+    metrics["upper_half_share"] = float(np.mean(series["y1"] > 0.5 * clearance))
     metrics["pipe_speed_range"] = float(np.ptp(series["phi1_dot"]))
     metrics["v0"] = params.v0
     metrics["theta"] = params.theta
@@ -153,6 +163,12 @@ def test_case3_periodic_99_and_chaotic_785_not_reproduced():
 
 
 # --- Case IV (Fig. 11) ---------------------------------------------------------------------------
+def ensemble(name: str, **overrides) -> list[dict[str, float]]:
+    """The preset on every grid of ENSEMBLE_NODES: physically the same run, but chaotic
+    motions end up on different trajectories."""
+    return [run_preset(name, profile_nodes=k, **overrides) for k in ENSEMBLE_NODES]
+
+
 def test_case4_regeneration_alone_gives_violent_vibration_bit_more_than_pipe():
     m = run_preset("fig11a")
     assert m["contact_fraction"] == 0.0                     # e = 0: no lateral excitation
@@ -160,33 +176,53 @@ def test_case4_regeneration_alone_gives_violent_vibration_bit_more_than_pipe():
     assert m["bit_speed_range"] > 1.3 * m["pipe_speed_range"]
 
 
+@pytest.mark.slow
 def test_case4_mu_r_001_stick_slip_random_collisions():
-    m = run_preset("fig11b")
-    assert m["stick_fraction"] > 0.1
-    assert 0.05 < m["contact_fraction"] < 0.6
+    runs = ensemble("fig11b")
+    assert all(m["stick_fraction"] > 0.1 for m in runs)
+    assert all(m["contact_fraction"] < 0.6 for m in runs)
+    assert sum(m["contact_fraction"] > 0.05 for m in runs) >= 3
 
 
-def test_case4_mu_r_06_permanent_contact_backward_whirl_longer_sticks():
-    low, high = run_preset("fig11b"), run_preset("fig11c")
-    assert high["contact_fraction"] > 0.85
-    assert high["whirl_backward_share"] > 0.9
-    assert high["stick_fraction"] > low["stick_fraction"]
+@pytest.mark.slow
+def test_case4_mu_r_06_permanent_contact_backward_whirl_in_three_of_four_runs():
+    """Paper: permanent contact and stable backward whirl. Measured: in 3 of the 4 equivalent
+    runs (contact > 90 %, 99 % backward); in the fourth the pipe never reaches the wall."""
+    runs = ensemble("fig11c")
+    whirling = [m for m in runs if m["contact_fraction"] > 0.85]
+    assert len(whirling) == 3
+    assert all(m["whirl_backward_share"] > 0.9 and m["stick_fraction"] > 0.2 for m in whirling)
+    assert all(m["contact_fraction"] == 0.0 for m in runs if m not in whirling)
 
 
-def test_case4_mu_r_06_bit_walks_backward_with_eq12_literal():
+@pytest.mark.slow
+def test_case4_longer_stick_phases_with_mu_r_not_reproduced():
+    """Paper: the stick phase lasts longer as mu_r grows. Measured: the time stuck at
+    mu_r = 0.6 is not consistently above that at 0.01 over the equivalent runs."""
+    low, high = ensemble("fig11b"), ensemble("fig11c")
+    longer = [h["stick_fraction"] > lo["stick_fraction"] for lo, h in zip(low, high)]
+    assert not all(longer)
+
+
+@pytest.mark.slow
+def test_case4_eq12_literal_bounces_and_loses_the_rate_of_penetration():
     """Finding: with Eq. 12 read literally the profile records the bit's flight during
-    bounce, and the bit later 'cuts' that air: mean ROP turns negative."""
-    m = run_preset("fig11c")
-    assert m["bounce_fraction"] > 0.1
-    assert m["mean_rop"] < 0.0
+    bounce and the bit later 'cuts' that air: >= 20 % bounce and a mean ROP 15 % or more off
+    V0 in every run, down to the bit walking backward."""
+    runs = ensemble("fig11c")
+    assert all(m["bounce_fraction"] > 0.15 for m in runs)
+    assert all(rop_error(m) > 0.15 for m in runs)
+    assert any(m["mean_rop"] < 0.0 for m in runs)
 
 
+@pytest.mark.slow
 def test_case4_with_rock_surface_memory_no_wall_contact_not_reproduced():
     """Keeping the rock surface during bounce removes the phantom cutting; then the pipe
     never reaches the wall at theta = 3 pi and the Fig. 11c whirl is not reproduced."""
-    m = run_preset("fig11c", bounce_keeps_rock_surface=True)
-    assert m["contact_fraction"] == 0.0
-    assert rop_error(m) < 0.05
+    for m in ensemble("fig11c", bounce_keeps_rock_surface=True):
+        assert m["contact_fraction"] == 0.0
+        assert m["bounce_fraction"] == 0.0
+        assert rop_error(m) < 0.05
 
 
 # --- Section 5, mu_r = 0.3 (Figs. 12-13) -----------------------------------------------------
@@ -221,10 +257,10 @@ def test_sec5_5pi_permanent_contact_steady_backward_whirl_speed_up_to_15_theta()
 
 # --- Section 5, theta = 8 pi / 3 (Figs. 14-15) ------------------------------------------------
 def test_sec5_mu_r_001_random_collisions_never_reaches_top_no_whirl():
-    m = run_preset("fig14a")
-    assert 0.05 < m["contact_fraction"] < 0.6
-    assert m["quadrant_I"] + m["quadrant_II"] < 0.05
-    assert abs(m["whirl_net_revolutions"]) < 5
+    for m in ensemble("fig14a"):
+        assert 0.05 < m["contact_fraction"] < 0.6
+        assert m["upper_half_share"] < 0.01     # above half the clearance: "the top"
+        assert abs(m["whirl_net_revolutions"]) < 5
 
 
 def test_sec5_mu_r_015_climbs_wall_without_collisions_or_whirl():
@@ -242,10 +278,14 @@ def test_sec5_mu_r_03_and_06_whirl_not_reproduced_from_steady_start():
         assert abs(m["whirl_net_revolutions"]) < 0.5
 
 
-def test_sec5_mu_r_06_global_backward_whirl_from_rest():
-    """Started from rest the same parameters do whirl globally, mostly backward, with random
-    collisions: the whirl of Figs. 14d and 15 is one of two coexisting motions."""
-    m = run_preset("fig14d", initial_state="rest")
-    assert min(m[f"quadrant_{q}"] for q in ("I", "II", "III", "IV")) > 0.05
-    assert m["whirl_backward_share"] > 0.6
-    assert m["contact_fraction"] < 0.9
+@pytest.mark.slow
+def test_sec5_mu_r_06_backward_whirl_with_collisions_from_rest():
+    """Started from rest the same parameters revolve backward (3 to 48 net revolutions in
+    50 s) with random collisions, on every grid: the whirl of Figs. 14d and 15 is one of two
+    coexisting motions. It fills all four quadrants in only some runs."""
+    runs = ensemble("fig14d", initial_state="rest")
+    for m in runs:
+        assert m["whirl_net_revolutions"] < -3
+        assert m["whirl_backward_share"] > 0.5
+        assert m["contact_fraction"] < 0.5
+    assert any(min(m[f"quadrant_{q}"] for q in ("I", "II", "III", "IV")) > 0.05 for m in runs)
