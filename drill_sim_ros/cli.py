@@ -61,6 +61,11 @@ def build_parser() -> argparse.ArgumentParser:
                        help="simulated hours for the memory check (default 1; 0 skips it)")
     bench.add_argument("--steps", type=int, default=2_000_000,
                        help="steps per timing repeat (default 2e6)")
+    bench.add_argument("--node", action="store_true",
+                       help="benchmark sim_node instead: real-time factor, CPU, tick lateness, "
+                       "free run, start-up, command flood (about 1.5 min)")
+    bench.add_argument("--seconds", type=float, default=60.0,
+                       help="with --node: length of the real-time measurement (default 60)")
     return parser
 
 
@@ -73,6 +78,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             return command_scenarios()
         if args.command == "params":
             return command_params()
+        if args.node:
+            from .ros.benchmark import run_node_benchmarks
+            return run_node_benchmarks(seconds=args.seconds)
         from .benchmark import run_benchmarks
         return run_benchmarks(memory_hours=args.memory_hours, steps=args.steps)
     except BrokenPipeError:             # output piped into head or less and closed early

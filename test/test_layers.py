@@ -1,5 +1,5 @@
 """One-way layering: model/ imports only numpy, numba and the standard library (never rclpy);
-analysis/ and the offline tools import no rclpy either."""
+analysis/, rig/ and the offline tools import no rclpy either; only ros/ does."""
 
 import ast
 import subprocess
@@ -28,14 +28,22 @@ def test_model_imports_only_numpy_numba_and_stdlib():
 
 
 def test_offline_layers_import_no_rclpy():
-    for sub in ("model", "analysis"):
+    for sub in ("model", "analysis", "rig"):
         for path in sorted((PACKAGE / sub).glob("*.py")):
             assert "rclpy" not in imported_roots(path), path
 
 
 def test_importing_model_and_cli_loads_no_rclpy():
-    code = ("import sys, drill_sim_ros.model, drill_sim_ros.cli, drill_sim_ros.analysis.metrics;"
+    code = ("import sys, drill_sim_ros.model, drill_sim_ros.cli, drill_sim_ros.analysis.metrics,"
+            " drill_sim_ros.rig.commands, drill_sim_ros.rig.flags, drill_sim_ros.rig.pacing;"
             "print('rclpy' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, cwd=PACKAGE.parent)
     assert out.stdout.strip() == "False"
+
+
+def test_every_rclpy_entry_point_confines_dds_to_localhost():
+    for path in sorted(PACKAGE.rglob("*.py")):
+        text = path.read_text()
+        if "rclpy.init(" in text:
+            assert "confine_dds_to_localhost()" in text, path

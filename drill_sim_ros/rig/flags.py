@@ -39,12 +39,18 @@ class _Period:
 
 
 class FlagTracker:
-    """Keeps the statistics of the periods inside the window (simulated seconds)."""
+    """Keeps the statistics of the periods inside the window (simulated seconds), with running
+    totals so that adding a period and reading the flags cost O(1)."""
 
     def __init__(self, window: float) -> None:
         self.window = window
+        self.reset()
+
+    def reset(self) -> None:
         self._periods: deque[_Period] = deque()
         self._span = 0.0
+        self._stuck = self._bounced = self._turning = 0      # periods with each event
+        self._forward = self._backward = 0.0
         self._last: RunningStats | None = None
 
     def add(self, stats: RunningStats) -> None:
@@ -53,31 +59,29 @@ class FlagTracker:
         period = _Period(stats.elapsed, stats.stick_time, stats.bounce_time,
                          stats.bit_speed_max > 0.0, stats.forward_whirl_time,
                          stats.backward_whirl_time)
+        self._count(period, +1)
         self._periods.append(period)
-        self._span += period.elapsed
         while self._periods and self._span - self._periods[0].elapsed >= self.window:
-            self._span -= self._periods.popleft().elapsed
+            self._count(self._periods.popleft(), -1)
         self._last = stats
 
-    def reset(self) -> None:
-        self._periods.clear()
-        self._span = 0.0
-        self._last = None
+    def _count(self, p: _Period, sign: int) -> None:
+        self._span += sign * p.elapsed
+        self._stuck += sign * (p.stick > 0.0)
+        self._bounced += sign * (p.bounce > 0.0)
+        self._turning += sign * p.turning
+        self._forward += sign * p.forward
+        self._backward += sign * p.backward
 
     def flags(self) -> Flags:
         last = self._last
         if last is None:
             return Flags(0, False, False, False, 0)
-        periods = self._periods
-        stuck = any(p.stick > 0.0 for p in periods)
-        turned = any(p.turning for p in periods)
-        forward = sum(p.forward for p in periods)
-        backward = sum(p.backward for p in periods)
         whirl = 0
-        if forward > 0.5 * self._span and forward > 3 * backward:
+        if self._forward > 0.5 * self._span and self._forward > 3 * self._backward:
             whirl = 1
-        elif backward > 0.5 * self._span and backward > 3 * forward:
+        elif self._backward > 0.5 * self._span and self._backward > 3 * self._forward:
             whirl = -1
         mode = 1 + max(range(5), key=lambda i: last.time_in_mode[i])
-        return Flags(mode, stuck and turned, any(p.bounce > 0.0 for p in periods),
+        return Flags(mode, self._stuck > 0 and self._turning > 0, self._bounced > 0,
                      last.contact_time > 0.0, whirl)

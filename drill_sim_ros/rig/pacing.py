@@ -9,8 +9,12 @@ owes as many steps as fit in its compute budget, decided by the caller.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections import deque
+from dataclasses import dataclass, field
 
+import numpy as np
+
+LATENESS_WINDOW = 6000  # ticks kept for the lateness percentiles (a minute at 100 Hz)
 STEP_ROUNDING = 1e-6   # a step owed to within this fraction counts (0.01 / 1e-5 = 999.99...)
 
 
@@ -20,6 +24,15 @@ class PacerStats:
     overruns: int = 0            # ticks whose work took longer than the timer period
     backlog_drops: int = 0       # times the backlog was dropped
     dropped_sim_time: float = 0.0   # simulated seconds skipped by drops
+    lateness: deque = field(default_factory=lambda: deque(maxlen=LATENESS_WINDOW))
+
+    def lateness_percentiles(self) -> tuple[float, float]:
+        """(p50, p99) of how late the recent ticks started after the previous one plus the
+        timer period, in seconds; nan before two ticks."""
+        if not self.lateness:
+            return float("nan"), float("nan")
+        p50, p99 = np.percentile(np.fromiter(self.lateness, float), [50, 99])
+        return float(p50), float(p99)
 
 
 class Pacer:
@@ -37,6 +50,8 @@ class Pacer:
         """Steps owed at wall time `wall_now` (s, monotonic); 0 on the first tick."""
         self.stats.ticks += 1
         last, self._last_wall = self._last_wall, wall_now
+        if last is not None:
+            self.stats.lateness.append(wall_now - last - self.timer_period)
         if last is None or self.real_time_factor <= 0:
             return 0
         self.owed += (wall_now - last) * self.real_time_factor

@@ -28,6 +28,7 @@ def diagnostics_message(stamp: Time, window: RateWindow, target_rtf: float, pace
                         paused: bool, sim_time: float) -> DiagnosticArray:
     status = DiagnosticStatus(name="drill_sim_ros: simulator", hardware_id="sim_node")
     rejected = sum(gate.rejected.values())
+    late_p50, late_p99 = pacer.lateness_percentiles()
     if not integrator_ok:
         status.level, status.message = DiagnosticStatus.ERROR, integrator_message
     elif gate.watchdog_tripped:
@@ -41,6 +42,8 @@ def diagnostics_message(stamp: Time, window: RateWindow, target_rtf: float, pace
         "achieved_real_time_factor": f"{window.real_time_factor:.4f}",
         "target_real_time_factor": f"{target_rtf:g}" if target_rtf > 0 else "free run",
         "ticks": str(pacer.ticks), "overruns": str(pacer.overruns),
+        "tick_lateness_p50_ms": f"{1e3 * late_p50:.3f}",
+        "tick_lateness_p99_ms": f"{1e3 * late_p99:.3f}",
         "backlog_drops": str(pacer.backlog_drops),
         "dropped_sim_time_s": f"{pacer.dropped_sim_time:.6f}",
         "commands_accepted": str(gate.accepted), "commands_rejected": str(rejected),

@@ -47,8 +47,15 @@ def ns_from_stamp(stamp: Time) -> int:
     return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
+FRAMES = {"mwd/bit_twist": "bit", "mwd/bit_load": "bit", "mwd/pipe_position": "borehole",
+          "mwd/pipe_twist": "borehole", "mwd/wall_contact": "borehole",
+          "surface/top_drive": "top_drive", "surface/torque": "top_drive",
+          "surface/hook_load": "top_drive", "surface/bit_depth": "borehole"}
+
+
 class RigPublishers:
-    """Publishers of the downhole, surface and status topics and /clock."""
+    """Publishers of the downhole, surface and status topics and /clock. Each message object
+    is made once and refilled for every sample."""
 
     def __init__(self, node: Node, publish_clock: bool) -> None:
         self.sensor = {name: node.create_publisher(t, name, SENSOR_QOS)
@@ -56,28 +63,31 @@ class RigPublishers:
         self.status = {name: node.create_publisher(t, name, STATUS_QOS)
                        for name, t in STATUS_TOPICS.items()}
         self.clock = node.create_publisher(Clock, "/clock", CLOCK_QOS) if publish_clock else None
-        self._state_msg = Float64MultiArray()
-        self._state_msg.layout.dim = [MultiArrayDimension(
+        self.msgs = {name: t() for name, t in SENSOR_TOPICS.items()}
+        for name, frame in FRAMES.items():
+            self.msgs[name].header.frame_id = frame
+        self.msgs["mwd/state"].layout.dim = [MultiArrayDimension(
             label=STATE_LABEL, size=len(SAMPLE_FIELDS), stride=len(SAMPLE_FIELDS))]
+        self._clock_msg = Clock()
 
     def publish_sample(self, s: dict[str, float], values: list[float], stamp: Time) -> None:
         """All mwd/ and surface/ topics from one sample (layout.SAMPLE_FIELDS)."""
-        pub = self.sensor
-        pub["mwd/bit_twist"].publish(_twist(stamp, "bit", s["z2_dot"], s["phi2_dot"]))
-        pub["mwd/bit_load"].publish(_wrench(stamp, "bit", fz=s["W_b"], tz=s["T_b"]))
-        pub["mwd/pipe_position"].publish(_point(stamp, "borehole", s["x1"], s["y1"], s["z1"]))
-        pipe = _twist(stamp, "borehole", s["z1_dot"], s["phi1_dot"])
-        pipe.twist.linear.x, pipe.twist.linear.y = s["x1_dot"], s["y1_dot"]
-        pub["mwd/pipe_twist"].publish(pipe)
-        pub["mwd/wall_contact"].publish(
-            _wrench(stamp, "borehole", fx=s["F1x"], fy=s["F1y"], tz=s["T1"]))
-        pub["mwd/depth_of_cut"].publish(Float64(data=s["depth_of_cut"]))
-        self._state_msg.data = values
-        pub["mwd/state"].publish(self._state_msg)
-        pub["surface/top_drive"].publish(_twist(stamp, "top_drive", s["v0"], s["theta"]))
-        pub["surface/torque"].publish(_wrench(stamp, "top_drive", tz=s["surface_torque"]))
-        pub["surface/hook_load"].publish(_wrench(stamp, "top_drive", fz=s["hook_load"]))
-        pub["surface/bit_depth"].publish(_point(stamp, "borehole", 0.0, 0.0, s["z2"]))
+        m = self.msgs
+        for name in FRAMES:
+            m[name].header.stamp = stamp
+        _set_twist(m["mwd/bit_twist"], 0.0, 0.0, s["z2_dot"], s["phi2_dot"])
+        _set_wrench(m["mwd/bit_load"], 0.0, 0.0, s["W_b"], s["T_b"])
+        _set_point(m["mwd/pipe_position"], s["x1"], s["y1"], s["z1"])
+        _set_twist(m["mwd/pipe_twist"], s["x1_dot"], s["y1_dot"], s["z1_dot"], s["phi1_dot"])
+        _set_wrench(m["mwd/wall_contact"], s["F1x"], s["F1y"], 0.0, s["T1"])
+        m["mwd/depth_of_cut"].data = s["depth_of_cut"]
+        m["mwd/state"].data = values
+        _set_twist(m["surface/top_drive"], 0.0, 0.0, s["v0"], s["theta"])
+        _set_wrench(m["surface/torque"], 0.0, 0.0, 0.0, s["surface_torque"])
+        _set_wrench(m["surface/hook_load"], 0.0, 0.0, s["hook_load"], 0.0)
+        _set_point(m["surface/bit_depth"], 0.0, 0.0, s["z2"])
+        for name, publisher in self.sensor.items():
+            publisher.publish(m[name])
 
     def publish_flags(self, flags) -> None:
         self.status["status/bit_mode"].publish(UInt8(data=flags.bit_mode))
@@ -88,28 +98,22 @@ class RigPublishers:
 
     def publish_clock(self, stamp: Time) -> None:
         if self.clock is not None:
-            self.clock.publish(Clock(clock=stamp))
+            self._clock_msg.clock = stamp
+            self.clock.publish(self._clock_msg)
 
 
-def _twist(stamp: Time, frame: str, linear_z: float, angular_z: float) -> TwistStamped:
-    msg = TwistStamped()
-    msg.header.stamp, msg.header.frame_id = stamp, frame
-    msg.twist.linear.z, msg.twist.angular.z = linear_z, angular_z
-    return msg
+def _set_twist(msg: TwistStamped, vx: float, vy: float, vz: float, wz: float) -> None:
+    lin = msg.twist.linear
+    lin.x, lin.y, lin.z = vx, vy, vz
+    msg.twist.angular.z = wz
 
 
-def _wrench(stamp: Time, frame: str, fx: float = 0.0, fy: float = 0.0, fz: float = 0.0,
-            tz: float = 0.0) -> WrenchStamped:
-    msg = WrenchStamped()
-    msg.header.stamp, msg.header.frame_id = stamp, frame
+def _set_wrench(msg: WrenchStamped, fx: float, fy: float, fz: float, tz: float) -> None:
     f = msg.wrench.force
     f.x, f.y, f.z = fx, fy, fz
     msg.wrench.torque.z = tz
-    return msg
 
 
-def _point(stamp: Time, frame: str, x: float, y: float, z: float) -> PointStamped:
-    msg = PointStamped()
-    msg.header.stamp, msg.header.frame_id = stamp, frame
-    msg.point.x, msg.point.y, msg.point.z = x, y, z
-    return msg
+def _set_point(msg: PointStamped, x: float, y: float, z: float) -> None:
+    p = msg.point
+    p.x, p.y, p.z = x, y, z

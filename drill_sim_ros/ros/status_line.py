@@ -31,7 +31,7 @@ class StatusLine:
             f"{s['phi2_dot'] * RPM_PER_RAD_S:6.1f} rpm  top drive "
             f"{s['theta'] * RPM_PER_RAD_S:5.1f} rpm  WOB {s['w0'] / 1e3:5.1f} kN  "
             f"mode {mode} ({MODE_NAMES.get(mode, '?')})"
-            f"  {state}   ")
+            f"  {state}\x1b[K")                      # erase the rest of the line
         self.stream.flush()
 
     def close(self) -> None:

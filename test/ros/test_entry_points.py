@@ -87,3 +87,27 @@ def test_colcon_build_gives_the_ros2_run_layout_and_it_runs(tmp_path, context):
     env = dict(os.environ, PYTHONPATH=str(site), AMENT_PREFIX_PATH=str(prefix))
     run_until_publishing([str(executable), "--ros-args", "-p", "scenario:=fig10a"], context,
                          env=env)
+
+
+def test_live_status_line_in_a_terminal(tmp_path):
+    """sim_node in a pseudo-terminal shows sim time, achieved RTF, bit rpm and mode, and
+    Ctrl-C ends it cleanly."""
+    import pty
+    import select
+    primary, secondary = pty.openpty()
+    proc = subprocess.Popen([sys.executable, "-m", "drill_sim_ros.ros.sim_node", "--ros-args",
+                             "-p", "scenario:=fig10a"], stdout=secondary, stderr=secondary,
+                            stdin=subprocess.DEVNULL)
+    os.close(secondary)
+    text = ""
+    end = time.monotonic() + 30
+    while time.monotonic() < end and text.count("rpm") < 6:
+        ready, _, _ = select.select([primary], [], [], 0.5)
+        if ready:
+            text += os.read(primary, 4096).decode(errors="replace")
+    proc.send_signal(signal.SIGINT)
+    proc.wait(timeout=20)
+    os.close(primary)
+    line = text.split("\r")[-2]
+    assert "RTF" in line and "bit" in line and "mode" in line and "t =" in line, text
+    assert proc.returncode == 0

@@ -1,0 +1,170 @@
+"""`drill-sim bench --node`: sim_node in real time, measured from outside.
+
+sim_node runs as a subprocess (its CPU time is read from /proc); this process listens to
+/clock, /diagnostics and mwd/bit_twist and, for the flood test, publishes commands at 10 kHz.
+Prints a table; asserts nothing.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+
+from .env import confine_dds_to_localhost
+
+BENCH_DOMAIN = "88"
+
+
+@dataclass
+class Window:
+    wall: float
+    sim: float
+    cpu: float
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU seconds of a process (Linux /proc)."""
+    with open(f"/proc/{pid}/stat") as fh:
+        fields = fh.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+class Listener:
+    """A probe node that keeps the latest /clock, diagnostics and the first MWD arrival."""
+
+    def __init__(self) -> None:
+        import rclpy
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import TwistStamped
+        from rclpy.executors import SingleThreadedExecutor
+        from rosgraph_msgs.msg import Clock
+
+        from .messages import CLOCK_QOS, COMMAND_QOS, SENSOR_QOS
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node("bench_listener", context=self.context)
+        self.sim_time = None
+        self.first_mwd = None
+        self.diagnostics: dict[str, str] = {}
+        self.node.create_subscription(Clock, "/clock", self._on_clock, CLOCK_QOS)
+        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diag, 10)
+        self.node.create_subscription(TwistStamped, "mwd/bit_twist", self._on_mwd, SENSOR_QOS)
+        self.commands = self.node.create_publisher(TwistStamped, "cmd/top_drive", COMMAND_QOS)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._twist = TwistStamped
+
+    def _on_clock(self, msg) -> None:
+        self.sim_time = msg.clock.sec + msg.clock.nanosec * 1e-9
+
+    def _on_diag(self, msg) -> None:
+        self.diagnostics = {kv.key: kv.value for kv in msg.status[0].values}
+
+    def _on_mwd(self, msg) -> None:
+        if self.first_mwd is None:
+            self.first_mwd = time.monotonic()
+
+    def spin(self, seconds: float, flood_hz: float = 0.0, theta: float = 8.0) -> int:
+        """Spin for `seconds`; with flood_hz, publish cmd/top_drive at that rate. Returns the
+        number of commands sent."""
+        end = time.monotonic() + seconds
+        sent = 0
+        next_send = time.monotonic()
+        msg = self._twist()
+        msg.twist.angular.z, msg.twist.linear.z = theta, 0.006
+        while time.monotonic() < end:
+            if flood_hz > 0:
+                while time.monotonic() >= next_send:
+                    msg.header.stamp = self.node.get_clock().now().to_msg()
+                    self.commands.publish(msg)
+                    sent += 1
+                    next_send += 1.0 / flood_hz
+                self.executor.spin_once(timeout_sec=0.0)
+            else:
+                self.executor.spin_once(timeout_sec=0.01)
+        return sent
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self.context.try_shutdown()
+
+
+def start_node(params: dict[str, object]) -> subprocess.Popen:
+    args = [sys.executable, "-m", "drill_sim_ros.ros.sim_node", "--ros-args"]
+    for key, value in params.items():
+        args += ["-p", f"{key}:={value}"]
+    return subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def mark(listener: Listener, pid: int) -> Window:
+    return Window(time.monotonic(), listener.sim_time or 0.0, cpu_seconds(pid))
+
+
+def run_case(listener: Listener, params: dict, seconds: float, flood_hz: float = 0.0
+             ) -> tuple[Window, Window, float, int, dict]:
+    """Start the node, wait for it, measure `seconds`; (start, end, start-up s, sent, diag)."""
+    listener.first_mwd = listener.sim_time = None
+    launched = time.monotonic()
+    proc = start_node({"scenario": "fig12b", "status_line": "false", **params})
+    try:
+        while listener.first_mwd is None or listener.sim_time is None:
+            listener.spin(0.05)
+            if time.monotonic() - launched > 60:
+                raise RuntimeError("sim_node did not publish within 60 s")
+        startup = listener.first_mwd - launched
+        listener.spin(1.0)                                  # let it settle
+        a = mark(listener, proc.pid)
+        sent = listener.spin(seconds, flood_hz)
+        b = mark(listener, proc.pid)
+        listener.spin(1.1)                                  # one more diagnostics message
+        return a, b, startup, sent, dict(listener.diagnostics)
+    finally:
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=20)
+
+
+def run_node_benchmarks(seconds: float = 60.0, free_seconds: float = 10.0,
+                        flood_seconds: float = 10.0) -> int:
+    os.environ.setdefault("ROS_DOMAIN_ID", BENCH_DOMAIN)
+    confine_dds_to_localhost()
+    listener = Listener()
+    rows = []
+    try:
+        a, b, startup, _, diag = run_case(listener, {"real_time_factor": 1.0}, seconds)
+        wall = b.wall - a.wall
+        rows += [
+            ("real time, dt 1e-5, 100 Hz", f"{wall:.0f} s measured"),
+            ("  achieved real-time factor", f"{(b.sim - a.sim) / wall:.4f}"),
+            ("  CPU share of one core", f"{100 * (b.cpu - a.cpu) / wall:.1f} %"),
+            ("  tick lateness p50 / p99", f"{diag.get('tick_lateness_p50_ms', '?')} / "
+                                          f"{diag.get('tick_lateness_p99_ms', '?')} ms"),
+            ("  overruns / backlog drops", f"{diag.get('overruns', '?')} / "
+                                           f"{diag.get('backlog_drops', '?')}"),
+            ("start-up to first MWD message", f"{startup:.2f} s (JIT cache warm)"),
+        ]
+        a, b, _, _, _ = run_case(listener, {"real_time_factor": 0.0}, free_seconds)
+        rows.append(("free run, publishing 100 Hz sim", f"real-time factor "
+                     f"{(b.sim - a.sim) / (b.wall - a.wall):.1f}"))
+        a, b, _, sent, diag = run_case(listener, {"real_time_factor": 1.0,
+                                                  "command_timeout": 1.0}, flood_seconds,
+                                       flood_hz=10_000)
+        wall = b.wall - a.wall
+        rows.append(("10 kHz command flood", f"{sent / wall:,.0f} commands/s sent for "
+                     f"{wall:.0f} s: real-time factor {(b.sim - a.sim) / wall:.4f}, "
+                     f"{diag.get('commands_accepted', '?')} accepted"))
+    finally:
+        listener.close()
+    width = max(len(r[0]) for r in rows)
+    print("drill-sim bench --node (sim_node as a subprocess, scenario fig12b)")
+    for label, value in rows:
+        print(f"  {label:<{width}}  {value}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(run_node_benchmarks(*(float(a) for a in sys.argv[1:])))
