@@ -14,6 +14,10 @@ sim_node:
     publish_clock: true  # publish /clock (rosgraph_msgs/Clock) in simulated time
     status_line: true  # print a live status line when stdout is a terminal
     command_timeout: 1.0  # commands with an older stamp are refused; after the first valid command, none for this long trips the watchdog (safe state); 0 disables both [s]
+    record:
+      enabled: false  # record everything the node publishes and the commands it receives to MCAP
+      path: "recordings/drill_{utc}.mcap"  # the MCAP file; {utc} becomes the start time (UTC, ISO 8601 basic); an existing file is never overwritten
+      topics: "*"  # comma-separated topics to record (e.g. /mwd/state,/cmd/top_drive), or * for all
     limits:
       min_top_drive_speed: 0.0  # lowest accepted top-drive speed command [rad/s]
       max_top_drive_speed: 30.0  # highest accepted top-drive speed command [rad/s]

@@ -53,6 +53,35 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_parser("params", help="list every model parameter with unit and default",
                    description="Every parameter usable with --set, in YAML overrides and (for "
                    "the node) as ROS parameters.")
+    play = sub.add_parser("play", help="republish an MCAP recording on ROS 2",
+                          description="Republish the recorded topics with their recorded QoS, "
+                          "publishing /clock from the log times. Plays sim_node's recordings "
+                          "and ROS 2 MCAP files of other writers; a damaged file plays up to "
+                          "the damage.")
+    play.add_argument("file", type=Path, help="the .mcap file")
+    play.add_argument("--rate", type=float, default=1.0,
+                      help="playback speed, 1.0 real time; 0 as fast as possible")
+    play.add_argument("--loop", action="store_true", help="start over at the end")
+    play.add_argument("--topics", nargs="+", metavar="TOPIC", help="only these topics")
+    play.add_argument("--start", type=float, default=0.0,
+                      help="skip the first seconds of the recording (s)")
+    play.add_argument("--end", type=float, help="stop at this many seconds into the recording")
+    play.add_argument("--no-clock", action="store_true", help="do not publish /clock")
+    analyze = sub.add_parser("analyze", help="metrics and plots of an MCAP recording",
+                             description="Load a recording, compute the drilling metrics "
+                             "(SSI per window, stick fraction, ROP, whirl, contact) and write "
+                             "PNG plots with a summary page.")
+    analyze.add_argument("file", type=Path, help="the .mcap file")
+    analyze.add_argument("--out", type=Path, help="output folder (default: FILE without "
+                         ".mcap, plus _analysis)")
+    analyze.add_argument("--window", type=float, default=20.0,
+                         help="SSI window length in seconds (default 20)")
+    analyze.add_argument("--quiet", action="store_true", help="no progress bar")
+    recover = sub.add_parser("recover", help="rewrite a damaged recording as a whole file",
+                             description="Copy every readable message of a truncated or "
+                             "killed recording into a new, indexed MCAP file.")
+    recover.add_argument("file", type=Path, help="the damaged .mcap file")
+    recover.add_argument("--out", type=Path, help="the new file (default: FILE.recovered.mcap)")
     bench = sub.add_parser("bench", help="benchmark the kernel (ns/step, RTF, start-up, memory)",
                            description="Print a table: ns/step of the full model (Sec. 5, "
                            "dt = 1e-5) compiled and with JIT disabled, steps/s, real-time "
@@ -78,6 +107,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             return command_scenarios()
         if args.command == "params":
             return command_params()
+        if args.command == "play":
+            from .ros.play import play_main
+            return play_main(args)
+        if args.command == "analyze":
+            return command_analyze(args)
+        if args.command == "recover":
+            return command_recover(args)
         if args.node:
             from .ros.benchmark import run_node_benchmarks
             return run_node_benchmarks(seconds=args.seconds)
@@ -145,6 +181,23 @@ def print_run_report(trace: Trace, skip: float) -> None:
     width = max(len(r[0]) for r in rows)
     for label, value in rows:
         print(f"  {label:<{width}}  {value}")
+
+
+def command_analyze(args: argparse.Namespace) -> int:
+    from .analysis.report import analyze
+    out = args.out or args.file.with_name(args.file.stem + "_analysis")
+    result = analyze(args.file, out, window=args.window, progress=not args.quiet)
+    print(result.text())
+    return 0 if result.complete else 1
+
+
+def command_recover(args: argparse.Namespace) -> int:
+    from .recording.reader import recover
+    out = args.out or args.file.with_suffix(".recovered.mcap")
+    report = recover(args.file, out)
+    print(report.describe(args.file))
+    print(f"wrote {report.messages} messages to {out}")
+    return 0 if report.messages else 1
 
 
 def command_scenarios() -> int:

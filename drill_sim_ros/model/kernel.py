@@ -14,7 +14,7 @@ layout.STATS_FIELDS order), so they stay in registers; arrays are read at entry,
 import math
 from collections import namedtuple
 
-from ._jit import kernel_jit
+from ._jit import drop_stale_caches, kernel_jit
 from .forces import cutting_bit, switch_friction_bit, wall_contact
 from .layout import (
     BIT_LAW_SWITCH, D_DELAY, D_DOC, D_F1X, D_F1Y, D_FN, D_FT, D_HOOK, D_MODE, D_PEN, D_PSI,
@@ -298,3 +298,6 @@ def sample_now(s, p, theta, v0, w0, ring_z, ring_t, meta, out):
     q = load_state(s)
     f = forces_at(q, theta, v0, w0, ring_z, ring_t, meta[M_KLAST], p)
     write_sample(out, q, f, theta, v0, w0)
+
+
+drop_stale_caches()

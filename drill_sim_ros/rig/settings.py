@@ -41,6 +41,13 @@ class RigSettings:
     command_timeout: float = _p(1.0, "s", "commands with an older stamp are refused; after the "
                                 "first valid command, none for this long trips the watchdog "
                                 "(safe state); 0 disables both", 0.0, 3600.0, runtime=True)
+    record_enabled: bool = _p(False, "", "record everything the node publishes and the "
+                              "commands it receives to MCAP")
+    record_path: str = _p("recordings/drill_{utc}.mcap", "", "the MCAP file; {utc} becomes the "
+                          "start time (UTC, ISO 8601 basic); an existing file is never "
+                          "overwritten")
+    record_topics: str = _p("*", "", "comma-separated topics to record (e.g. "
+                            "/mwd/state,/cmd/top_drive), or * for all")
     limits_min_top_drive_speed: float = _p(0.0, "rad/s", "lowest accepted top-drive speed "
                                            "command", -100.0, 100.0, runtime=True)
     limits_max_top_drive_speed: float = _p(30.0, "rad/s", "highest accepted top-drive speed "
@@ -72,7 +79,7 @@ class RigSettings:
 
 
 RIG_SPECS: dict[str, FieldSpec] = {s.name: s for s in field_specs(RigSettings)}
-GROUPS = ("limits",)
+GROUPS = ("limits", "record")
 
 
 def ros_name(field_name: str) -> str:
@@ -85,5 +92,5 @@ def ros_name(field_name: str) -> str:
 
 def field_name(ros_parameter: str) -> str:
     """The settings field of a ROS parameter name (inverse of ros_name)."""
-    return ros_parameter.replace(".", "_", 1) if ros_parameter.startswith(GROUPS) else \
-        ros_parameter
+    group = ros_parameter.split(".", 1)[0]
+    return ros_parameter.replace(".", "_", 1) if group in GROUPS else ros_parameter

@@ -25,7 +25,7 @@ class RateWindow:
 
 def diagnostics_message(stamp: Time, window: RateWindow, target_rtf: float, pacer: PacerStats,
                         gate: CommandGate, integrator_ok: bool, integrator_message: str,
-                        paused: bool, sim_time: float) -> DiagnosticArray:
+                        paused: bool, sim_time: float, recorder=None) -> DiagnosticArray:
     status = DiagnosticStatus(name="drill_sim_ros: simulator", hardware_id="sim_node")
     rejected = sum(gate.rejected.values())
     late_p50, late_p99 = pacer.lateness_percentiles()
@@ -51,6 +51,13 @@ def diagnostics_message(stamp: Time, window: RateWindow, target_rtf: float, pace
         "integrator_status": "ok" if integrator_ok else integrator_message,
     }
     values.update({f"rejected: {field}": str(n) for field, n in sorted(gate.rejected.items())})
+    if recorder is not None:
+        r = recorder.stats
+        values.update({"recording": str(recorder.path), "recorded_messages": str(r.written),
+                       "recording_dropped": str(r.dropped), "recorded_bytes": str(r.bytes),
+                       "recording_error": r.error or "none"})
+        if r.dropped and status.level == DiagnosticStatus.OK:
+            status.level, status.message = DiagnosticStatus.WARN, "recording drops messages"
     status.values = [KeyValue(key=k, value=v) for k, v in values.items()]
     msg = DiagnosticArray()
     msg.header.stamp = stamp

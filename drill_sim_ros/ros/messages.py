@@ -69,6 +69,7 @@ class RigPublishers:
         self.msgs["mwd/state"].layout.dim = [MultiArrayDimension(
             label=STATE_LABEL, size=len(SAMPLE_FIELDS), stride=len(SAMPLE_FIELDS))]
         self._clock_msg = Clock()
+        self.tap = None           # called as tap(topic, msg, qos) after each publish (recorder)
 
     def publish_sample(self, s: dict[str, float], values: list[float], stamp: Time) -> None:
         """All mwd/ and surface/ topics from one sample (layout.SAMPLE_FIELDS)."""
@@ -87,19 +88,25 @@ class RigPublishers:
         _set_wrench(m["surface/hook_load"], 0.0, 0.0, s["hook_load"], 0.0)
         _set_point(m["surface/bit_depth"], 0.0, 0.0, s["z2"])
         for name, publisher in self.sensor.items():
-            publisher.publish(m[name])
+            self._publish(publisher, m[name])
+
+    def _publish(self, publisher, msg) -> None:
+        publisher.publish(msg)
+        if self.tap is not None:
+            self.tap(publisher.topic_name, msg, publisher.qos_profile)
 
     def publish_flags(self, flags) -> None:
-        self.status["status/bit_mode"].publish(UInt8(data=flags.bit_mode))
-        self.status["status/stick_slip"].publish(Bool(data=flags.stick_slip))
-        self.status["status/bit_bounce"].publish(Bool(data=flags.bit_bounce))
-        self.status["status/wall_contact"].publish(Bool(data=flags.wall_contact))
-        self.status["status/whirl"].publish(Int8(data=flags.whirl))
+        status = self.status
+        self._publish(status["status/bit_mode"], UInt8(data=flags.bit_mode))
+        self._publish(status["status/stick_slip"], Bool(data=flags.stick_slip))
+        self._publish(status["status/bit_bounce"], Bool(data=flags.bit_bounce))
+        self._publish(status["status/wall_contact"], Bool(data=flags.wall_contact))
+        self._publish(status["status/whirl"], Int8(data=flags.whirl))
 
     def publish_clock(self, stamp: Time) -> None:
         if self.clock is not None:
             self._clock_msg.clock = stamp
-            self.clock.publish(self._clock_msg)
+            self._publish(self.clock, self._clock_msg)
 
 
 def _set_twist(msg: TwistStamped, vx: float, vy: float, vz: float, wz: float) -> None:

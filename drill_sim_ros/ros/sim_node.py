@@ -9,6 +9,7 @@ services are documented in msg_docs/.
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 
@@ -30,6 +31,7 @@ from .diagnostics import RateWindow, diagnostics_message
 from .env import confine_dds_to_localhost
 from .messages import COMMAND_QOS, RigPublishers, ns_from_stamp, stamp_from_ns
 from .parameters import declare_model_params, declare_rig_settings, split_changes
+from .recording import NodeRecorder, expand_path
 from .status_line import StatusLine
 
 FREE_RUN_BUDGET = 0.8        # share of the timer period a free-running tick may compute
@@ -55,6 +57,7 @@ class SimNode(Node):
         self.paused = False
         self._epoch_ns = self.get_clock().now().nanoseconds
         self._sim_before_reset = 0.0
+        self.recorder = self._start_recorder()
         self._publish_steps = max(1, round(1.0 / (self.rig.publish_rate * self.params.dt)))
         self._steps_to_publish = 0
         self._last_flags = None
@@ -62,8 +65,10 @@ class SimNode(Node):
         self._rate_mark = (time.monotonic(), 0.0)
         self._failure_logged = False
         self.status_line = StatusLine(enabled=self.rig.status_line)
-        self.create_subscription(TwistStamped, "cmd/top_drive", self._on_top_drive, COMMAND_QOS)
-        self.create_subscription(WrenchStamped, "cmd/wob", self._on_wob, COMMAND_QOS)
+        self._cmd_subs = [
+            self.create_subscription(TwistStamped, "cmd/top_drive", self._on_top_drive,
+                                     COMMAND_QOS),
+            self.create_subscription(WrenchStamped, "cmd/wob", self._on_wob, COMMAND_QOS)]
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(SetBool, "~/pause", self._on_pause)
         self._diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
@@ -84,17 +89,41 @@ class SimNode(Node):
         return self._sim_before_reset + self.sim.time
 
     def stamp(self):
-        return stamp_from_ns(self._epoch_ns + int(round(self.sim_time * 1e9)))
+        return stamp_from_ns(self.stamp_ns())
+
+    def stamp_ns(self) -> int:
+        return self._epoch_ns + int(round(self.sim_time * 1e9))
+
+    def _start_recorder(self) -> NodeRecorder | None:
+        if not self.rig.record_enabled:
+            return None
+        path = expand_path(self.rig.record_path)
+        try:
+            recorder = NodeRecorder(path, self.rig.record_topics, {
+                "scenario": self.rig.scenario, "model": dataclasses.asdict(self.params),
+                "rig": dataclasses.asdict(self.rig), "epoch_ns": self._epoch_ns})
+        except OSError as exc:
+            self.get_logger().error(f"not recording: {exc}; the simulation runs on")
+            return None
+        self.pubs.tap = self._record
+        self.get_logger().info(f"recording to {path}")
+        return recorder
+
+    def _record(self, topic: str, msg, qos) -> None:
+        if self.recorder is not None:
+            self.recorder.record(topic, msg, qos, self.stamp_ns())
 
     def _initial_setpoint(self) -> Setpoint:
         return Setpoint(self.params.theta, self.params.v0, self.params.w0)
 
     # --- commands -----------------------------------------------------------------------
     def _on_top_drive(self, msg: TwistStamped) -> None:
+        self._record(self._cmd_subs[0].topic_name, msg, COMMAND_QOS)
         age = self._stamp_age(msg.header.stamp)
         self._accept(self.gate.offer_top_drive(msg.twist.angular.z, msg.twist.linear.z, age))
 
     def _on_wob(self, msg: WrenchStamped) -> None:
+        self._record(self._cmd_subs[1].topic_name, msg, COMMAND_QOS)
         self._accept(self.gate.offer_wob(msg.wrench.force.z, self._stamp_age(msg.header.stamp)))
 
     def _stamp_age(self, stamp) -> float | None:
@@ -176,9 +205,21 @@ class SimNode(Node):
         window = RateWindow(self.sim_time - last_sim, now - last_wall)
         self._rate_mark = (now, self.sim_time)
         self.achieved_rtf = window.real_time_factor
-        self._diagnostics.publish(diagnostics_message(
+        msg = diagnostics_message(
             self.stamp(), window, self.rig.real_time_factor, self.pacer.stats, self.gate,
-            self.sim.status == 0, self.sim.status_message(), self.paused, self.sim_time))
+            self.sim.status == 0, self.sim.status_message(), self.paused, self.sim_time,
+            self.recorder.backend if self.recorder else None)
+        self._diagnostics.publish(msg)
+        self._record(self._diagnostics.topic_name, msg, self._diagnostics.qos_profile)
+        self._report_recording_error()
+
+    def _report_recording_error(self) -> None:
+        if self.recorder is not None and self.recorder.backend.stats.error:
+            self.get_logger().error(f"{self.recorder.backend.stats.error}; the simulation "
+                                    "runs on without recording")
+            self.pubs.tap = None
+            self.recorder.close()
+            self.recorder = None
 
     # --- services and parameters ----------------------------------------------------------
     def _on_reset(self, request, response):
@@ -221,7 +262,13 @@ class SimNode(Node):
         return SetParametersResult(successful=True)
 
     def close(self) -> None:
+        """Finish the recording (statistics, indexes) and the status line."""
         self.status_line.close()
+        if self.recorder is not None:
+            self.recorder.close()         # after Ctrl-C the ROS logger is already gone
+            print(f"sim_node: recording closed: {self.recorder.backend.path} "
+                  f"({self.recorder.backend.stats.written} messages)", file=sys.stderr)
+            self.recorder = None
 
 
 def main(args: list[str] | None = None) -> int:

@@ -1,0 +1,1 @@
+"""MCAP recording and reading in the rosbag2 layout (no rclpy: payloads arrive serialized)."""

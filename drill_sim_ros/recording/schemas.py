@@ -1,0 +1,102 @@
+"""ROS 2 message definitions and type hashes, read from the installed interface files.
+
+An MCAP `ros2msg` schema is the type's .msg text followed by every type it depends on, each
+after a line of 80 '=' and a `MSG: pkg/Type` header, as rosbag2_storage_mcap writes it. The
+files come from `<prefix>/share/<pkg>/msg/` of every prefix in AMENT_PREFIX_PATH (a ROS
+install) and of this Python environment (the PyPI wheels); nothing is retyped here.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import os
+import sys
+from pathlib import Path
+
+SEPARATOR = "=" * 80
+PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
+              "int32", "uint32", "int64", "uint64", "string", "wstring"}
+
+
+class SchemaError(LookupError):
+    """An interface definition that cannot be found or read."""
+
+
+def share_dirs() -> list[Path]:
+    prefixes = [p for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    prefixes.append(sys.prefix)
+    return [Path(p) / "share" for p in prefixes if (Path(p) / "share").is_dir()]
+
+
+def split_type(type_name: str) -> tuple[str, str]:
+    """'geometry_msgs/msg/TwistStamped' or 'geometry_msgs/TwistStamped' -> (package, name)."""
+    parts = type_name.split("/")
+    if len(parts) == 3 and parts[1] == "msg":
+        return parts[0], parts[2]
+    if len(parts) == 2:
+        return parts[0], parts[1]
+    raise SchemaError(f"not a message type name: {type_name!r}")
+
+
+def interface_file(type_name: str, suffix: str) -> Path:
+    package, name = split_type(type_name)
+    for share in share_dirs():
+        path = share / package / "msg" / f"{name}{suffix}"
+        if path.is_file():
+            return path
+    raise SchemaError(f"no {name}{suffix} for {type_name} under {[str(d) for d in share_dirs()]}"
+                      "; is the message package installed?")
+
+
+def field_types(definition: str, package: str) -> list[str]:
+    """Message types (pkg/Type) used by the fields of a .msg text, in order of appearance."""
+    found = []
+    for raw in definition.splitlines():
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        kind = line.split()[0]
+        name = line.split()[1] if len(line.split()) > 1 else ""
+        if "=" in name or "=" in line.split()[0]:
+            continue                                        # a constant
+        base = kind.split("[", 1)[0].split("<=", 1)[0]
+        if base in PRIMITIVES:
+            continue
+        found.append(base if "/" in base else f"{package}/{base}")
+    return found
+
+
+@functools.lru_cache(maxsize=None)
+def message_definition(type_name: str) -> str:
+    """The full ros2msg definition of `type_name` with its dependencies."""
+    package, name = split_type(type_name)
+    main = interface_file(type_name, ".msg").read_text()
+    parts = [main.rstrip("\n")]
+    seen = {f"{package}/{name}"}
+    queue = field_types(main, package)
+    while queue:
+        dep = queue.pop(0)
+        if dep in seen:
+            continue
+        seen.add(dep)
+        dep_package, _ = split_type(dep)
+        text = interface_file(dep, ".msg").read_text()
+        parts.append(f"{SEPARATOR}\nMSG: {dep}\n{text.rstrip()}")
+        queue.extend(field_types(text, dep_package))
+    return "\n".join(parts) + "\n"
+
+
+@functools.lru_cache(maxsize=None)
+def type_hash(type_name: str) -> str:
+    """The RIHS01 type hash of `type_name`, from its generated type description (.json)."""
+    package, name = split_type(type_name)
+    try:
+        doc = json.loads(interface_file(type_name, ".json").read_text())
+    except (OSError, ValueError) as exc:
+        raise SchemaError(f"cannot read the type description of {type_name}: {exc}") from None
+    full = f"{package}/msg/{name}"
+    for entry in doc.get("type_hashes", []):
+        if entry.get("type_name") == full:
+            return entry["hash_string"]
+    raise SchemaError(f"no type hash for {full} in its type description")
