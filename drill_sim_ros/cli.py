@@ -67,6 +67,12 @@ def build_parser() -> argparse.ArgumentParser:
                       help="skip the first seconds of the recording (s)")
     play.add_argument("--end", type=float, help="stop at this many seconds into the recording")
     play.add_argument("--no-clock", action="store_true", help="do not publish /clock")
+    play.add_argument("--wait-for-subscribers", type=float, default=0.0, metavar="SECONDS",
+                      help="before playing, wait up to SECONDS until every played topic has "
+                      "a subscriber")
+    play.add_argument("--delay", type=float, default=0.5,
+                      help="seconds to wait after creating the publishers, so that "
+                      "subscribers discover them (default 0.5)")
     analyze = sub.add_parser("analyze", help="metrics and plots of an MCAP recording",
                              description="Load a recording, compute the drilling metrics "
                              "(SSI per window, stick fraction, ROP, whirl, contact) and write "

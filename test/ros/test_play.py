@@ -1,0 +1,103 @@
+"""drill-sim play: a recording republished into a live subscriber, with /clock."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+
+import pytest
+from mcap_ros2.writer import Writer as Ros2Writer
+from rclpy.qos import QoSProfile
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64, String
+
+from drill_sim_ros.ros.messages import CLOCK_QOS, SENSOR_QOS
+from drill_sim_ros.recording.reader import read_messages
+
+
+@pytest.fixture
+def recording(make_rig, tmp_path):
+    path = tmp_path / "run.mcap"
+    rig = make_rig(scenario="fig12b", real_time_factor=0.0,
+                   **{"record.enabled": True, "record.path": str(path)})
+    rig.spin_for(0.6)
+    rig.node.close()
+    return path
+
+
+def play(path, *args):
+    command = [sys.executable, "-m", "drill_sim_ros.cli", "play", str(path),
+               "--wait-for-subscribers", "20", "--delay", "0.5", *args]
+    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def listen(rig, topic, kind, qos):
+    got = []
+    rig.probe.create_subscription(kind, topic, lambda m: got.append(m), qos)
+    return got
+
+
+def spin_while(rig, proc, timeout=60.0):
+    end = time.monotonic() + timeout
+    while proc.poll() is None and time.monotonic() < end:
+        rig.executor.spin_once(timeout_sec=0.01)
+    rig.spin_for(0.3)
+    return proc.communicate(timeout=10)[0]
+
+
+def test_play_delivers_the_recorded_sequence_in_order_with_clock(recording, make_rig):
+    recorded = [m for m in read_messages(recording, {"/mwd/depth_of_cut", "/clock"})]
+    doc_recorded = [m.data for m in recorded if m.topic == "/mwd/depth_of_cut"]
+    rig = make_rig(scenario="fig12b", real_time_factor=0.0)
+    rig.node.paused = True                          # only the probe listens here
+    doc = listen(rig, "/mwd/depth_of_cut", Float64, SENSOR_QOS)
+    clock = listen(rig, "/clock", Clock, CLOCK_QOS)
+    proc = play(recording, "--rate", "4", "--topics", "/mwd/depth_of_cut", "/clock")
+    out = spin_while(rig, proc)
+    assert proc.returncode == 0, out
+    from rclpy.serialization import deserialize_message
+    expected = [deserialize_message(d, Float64).data for d in doc_recorded]
+    received = [m.data for m in doc]
+    assert len(received) >= 0.9 * len(expected)
+    positions = [expected.index(v) for v in received]              # all recorded values...
+    assert positions == sorted(positions)                           # ...and in order
+    stamps = [c.clock.sec + c.clock.nanosec * 1e-9 for c in clock]
+    assert len(stamps) > 100 and stamps == sorted(stamps)
+    first = recorded[0].log_time * 1e-9
+    assert stamps[0] == pytest.approx(first, abs=0.05)
+
+
+def test_play_a_file_from_another_writer(tmp_path, make_rig):
+    path = tmp_path / "other.mcap"
+    with open(path, "wb") as fh:
+        writer = Ros2Writer(fh)
+        schema = writer.register_msgdef("std_msgs/msg/String", "string data\n")
+        for i in range(20):
+            writer.write_message("/chatter", schema, {"data": f"hello {i}"},
+                                 log_time=i * 10_000_000, publish_time=i * 10_000_000)
+        writer.finish()
+    rig = make_rig(scenario="fig12b", real_time_factor=0.0)
+    rig.node.paused = True
+    got = listen(rig, "/chatter", String, QoSProfile(depth=50))
+    proc = play(path, "--rate", "1")
+    out = spin_while(rig, proc)
+    assert proc.returncode == 0, out
+    assert [m.data for m in got] == [f"hello {i}" for i in range(20)]
+
+
+def test_a_truncated_file_plays_what_is_readable(recording, tmp_path):
+    data = recording.read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) // 2])
+    proc = play(cut, "--rate", "0")
+    out = proc.communicate(timeout=60)[0]
+    assert proc.returncode == 1
+    assert "damaged or truncated" in out and "played" in out
+    assert int(out.split("played ")[1].split()[0]) > 100
+
+
+def test_bad_rate_is_refused():
+    out = subprocess.run([sys.executable, "-m", "drill_sim_ros.cli", "play", "x.mcap", "--rate",
+                          "-1"], capture_output=True, text=True)
+    assert out.returncode == 2 and "--rate" in out.stderr
