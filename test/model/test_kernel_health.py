@@ -81,10 +81,12 @@ def test_penetration_limit_below_the_resting_contact():
 
 
 def test_non_finite_state_stops():
-    # A subnormal inertia makes 1/J2 infinite: the first step produces inf or nan.
+    # A subnormal inertia makes 1/J2 infinite, so the bit acceleration is infinite. When the
+    # first one points backward the never-backward clamp stops the bit at zero (finite), and
+    # the next step overflows: the run stops within two steps either way.
     sim = Simulator(case_params("IV", J2=5e-324))
     result = sim.advance(1000)
-    assert result.steps == 1 and result.status == L.STATUS_NON_FINITE and not result.ok
+    assert result.steps <= 2 and result.status == L.STATUS_NON_FINITE and not result.ok
     assert "non-finite" in result.message
     assert sim.advance(5).steps == 0 and sim.status == L.STATUS_NON_FINITE
     sim.reset()

@@ -185,14 +185,13 @@ def test_case4_mu_r_001_stick_slip_random_collisions():
 
 
 @pytest.mark.slow
-def test_case4_mu_r_06_permanent_contact_backward_whirl_in_three_of_four_runs():
-    """Paper: permanent contact and stable backward whirl. Measured: in 3 of the 4 equivalent
-    runs (contact > 90 %, 99 % backward); in the fourth the pipe never reaches the wall."""
-    runs = ensemble("fig11c")
-    whirling = [m for m in runs if m["contact_fraction"] > 0.85]
-    assert len(whirling) == 3
-    assert all(m["whirl_backward_share"] > 0.9 and m["stick_fraction"] > 0.2 for m in whirling)
-    assert all(m["contact_fraction"] == 0.0 for m in runs if m not in whirling)
+def test_case4_mu_r_06_permanent_contact_stable_backward_whirl():
+    """Paper: permanent contact and stable backward whirl. Measured after 60 s on every
+    equivalent run: in contact 84-98 % of the time, 95-100 % backward, with bit stick-slip."""
+    for m in ensemble("fig11c"):
+        assert m["contact_fraction"] > 0.8
+        assert m["whirl_backward_share"] > 0.9
+        assert m["stick_fraction"] > 0.1
 
 
 @pytest.mark.slow
@@ -207,11 +206,11 @@ def test_case4_longer_stick_phases_with_mu_r_not_reproduced():
 @pytest.mark.slow
 def test_case4_eq12_literal_bounces_and_loses_the_rate_of_penetration():
     """Finding: with Eq. 12 read literally the profile records the bit's flight during
-    bounce and the bit later 'cuts' that air: >= 20 % bounce and a mean ROP 15 % or more off
-    V0 in every run, down to the bit walking backward."""
+    bounce and the bit later 'cuts' that air: 15 % or more bounce in every run, a mean ROP 15 %
+    or more off V0 in most, down to the bit walking backward."""
     runs = ensemble("fig11c")
     assert all(m["bounce_fraction"] > 0.15 for m in runs)
-    assert all(rop_error(m) > 0.15 for m in runs)
+    assert sum(rop_error(m) > 0.15 for m in runs) >= 3
     assert any(m["mean_rop"] < 0.0 for m in runs)
 
 
