@@ -99,6 +99,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--node", action="store_true",
                        help="benchmark sim_node instead: real-time factor, CPU, tick lateness, "
                        "free run, start-up, command flood (about 1.5 min)")
+    bench.add_argument("--recording", action="store_true",
+                       help="benchmark MCAP recording: write throughput, CPU overhead in the "
+                       "node, playback at --rate 0 (about 1 min)")
     bench.add_argument("--seconds", type=float, default=60.0,
                        help="with --node: length of the real-time measurement (default 60)")
     return parser
@@ -120,6 +123,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             return command_analyze(args)
         if args.command == "recover":
             return command_recover(args)
+        if args.recording:
+            from .ros.benchmark import run_recording_benchmarks
+            return run_recording_benchmarks(seconds=min(args.seconds, 20.0))
         if args.node:
             from .ros.benchmark import run_node_benchmarks
             return run_node_benchmarks(seconds=args.seconds)

@@ -168,3 +168,69 @@ def run_node_benchmarks(seconds: float = 60.0, free_seconds: float = 10.0,
 
 if __name__ == "__main__":
     sys.exit(run_node_benchmarks(*(float(a) for a in sys.argv[1:])))
+
+
+def write_throughput(path, seconds: float = 5.0) -> tuple[float, float, int]:
+    """(messages/s, MB/s of payload, file bytes) writing sim_node-like payloads directly."""
+    from geometry_msgs.msg import TwistStamped
+    from rclpy.serialization import serialize_message
+    from std_msgs.msg import Float64MultiArray
+
+    from ..recording.qos import qos_yaml
+    from ..recording.writer import McapRecording
+    from .recording import type_name_of
+    twist, state = TwistStamped(), Float64MultiArray(data=[0.1] * 33)
+    payloads = [("/mwd/bit_twist", twist, serialize_message(twist)),
+                ("/mwd/state", state, serialize_message(state))]
+    rec = McapRecording(path)
+    channels = [(rec.channel(t, type_name_of(m), qos_yaml([])), data) for t, m, data in payloads]
+    n = size = 0
+    start = time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        for _ in range(1000):
+            channel, data = channels[n % 2]
+            rec.write(channel, n * 1000, data)
+            n += 1
+            size += len(data)
+    rec.close()
+    wall = time.perf_counter() - start
+    return n / wall, size / wall / 1e6, path.stat().st_size
+
+
+def run_recording_benchmarks(seconds: float = 20.0) -> int:
+    import tempfile
+    from pathlib import Path
+    os.environ.setdefault("ROS_DOMAIN_ID", BENCH_DOMAIN)
+    confine_dds_to_localhost()
+    tmp = Path(tempfile.mkdtemp(prefix="drill_sim_bench_"))
+    rate, mbps, _ = write_throughput(tmp / "throughput.mcap")
+    rows = [("MCAP write (zstd chunks)", f"{rate:,.0f} messages/s, {mbps:.1f} MB/s of payload")]
+    listener = Listener()
+    try:
+        cpu = {}
+        for label, extra in (("without", {}), ("with", {"record.enabled": "true",
+                                                       "record.path": str(tmp / "rec.mcap")})):
+            a, b, _, _, diag = run_case(listener, {"real_time_factor": 1.0, **extra}, seconds)
+            cpu[label] = 100 * (b.cpu - a.cpu) / (b.wall - a.wall)
+            rows.append((f"sim_node {label} recording", f"{cpu[label]:.1f} % of one core, "
+                         f"real-time factor {(b.sim - a.sim) / (b.wall - a.wall):.4f}"))
+        rows.append(("recording overhead", f"{cpu['with'] - cpu['without']:+.1f} % of one core "
+                     f"(dropped: {diag.get('recording_dropped', '?')})"))
+        recording = tmp / "rec.mcap"
+        size = recording.stat().st_size
+        rows.append(("recorded file", f"{size / 1e6:.1f} MB for about {seconds + 2:.0f} s "
+                     f"({size / (seconds + 2) / 1e3:.0f} kB/s at 100 Hz)"))
+    finally:
+        listener.close()
+    start = time.perf_counter()
+    out = subprocess.run([sys.executable, "-m", "drill_sim_ros.cli", "play", str(recording),
+                          "--rate", "0", "--delay", "0"], capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    played = int(out.stderr.split("played ")[1].split()[0])
+    rows.append(("drill-sim play --rate 0", f"{played:,} messages in {wall:.2f} s "
+                 f"({played / wall:,.0f} messages/s, process start included)"))
+    width = max(len(r[0]) for r in rows)
+    print("drill-sim bench --recording")
+    for label, value in rows:
+        print(f"  {label:<{width}}  {value}")
+    return 0
