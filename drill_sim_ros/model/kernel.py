@@ -116,9 +116,12 @@ def forces_at(q, theta, v0, w0, ring_z, ring_t, k_last, p):
     az2 = (f_app - w_b) * p[P_INV_M2] if p[P_AXIAL] != 0.0 and not hold_ax else 0.0
     beta2 = x1 * x1 + y1 * y1
     psi_dot = (x1 * vy1 - y1 * vx1) / beta2 if beta2 > 0.0 else 0.0
+    # the string's top element: Disk 1, or in the lumped cases the whole string (Disk 2)
+    phi_top = phi2 if lumped else phi1
+    z_top = z2 if lumped else z1
     return Forces(ax1, ay1, az1, aphi1, az2, aphi2, hold_rot, hold_ax, w_b, t_b, d, delay,
-                  mode, f_n, f_t, f1x, f1y, t1, delta, psi_dot, k_t * (phi_t - phi_anchor),
-                  k_a * (z_t - z_anchor))
+                  mode, f_n, f_t, f1x, f1y, t1, delta, psi_dot, k_t * (phi_t - phi_top),
+                  k_a * (z_t - z_top))
 
 
 @kernel_jit

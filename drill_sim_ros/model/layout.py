@@ -27,8 +27,8 @@ DERIVED_FIELDS = (
     "F_n", "F_t", "F1x", "F1y", "T1",     # wall contact, Eqs. 6, 9, 10, 11 (N, N, N, N, N m)
     "penetration",                        # delta = beta - v (m), Eq. 4 (negative: clearance)
     "psi", "psi_dot",                     # whirl angle atan2(y1, x1) (rad), its rate (rad/s)
-    "surface_torque",                     # k_t (phi_t - phi1), N m
-    "hook_load",                          # k_a (z_t - z1), N: tension at the hook positive
+    "surface_torque",                     # k_t (phi_t - phi1) (lumped: phi2), N m
+    "hook_load",                          # k_a (z_t - z1) (lumped: z2), N: tension positive
 )
 SAMPLE_FIELDS = STATE_FIELDS + DERIVED_FIELDS
 _D0 = N_STATE

@@ -47,6 +47,16 @@ def declare_rig_settings(node: Node) -> RigSettings:
     return RigSettings(**values)
 
 
+def declare_settings(node: Node, cls: type, specs: Mapping[str, FieldSpec]) -> Any:
+    """Declare every field of a settings dataclass under its own name; return an instance."""
+    values = {}
+    for spec in specs.values():
+        value = node.declare_parameter(spec.name, spec.default,
+                                       descriptor(spec, spec.name)).value
+        values[spec.name] = coerce_value(spec, value)
+    return cls(**values)
+
+
 def declare_model_params(node: Node, base: SimParams) -> SimParams:
     """Declare `model.*` with the defaults of `base` (the scenario's parameters); overrides
     from a params file or the command line win."""

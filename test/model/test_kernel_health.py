@@ -210,3 +210,15 @@ def test_pure_python_kernel_matches_jit():
         for name in L.SAMPLE_FIELDS:
             a, b = ref[name], got["latest"][name]
             assert a == pytest.approx(b, rel=1e-9, abs=1e-12), (case, name)
+
+
+@pytest.mark.parametrize("case", ["I", "III"])
+def test_lumped_surface_readings_are_the_string_spring(case):
+    """In the lumped cases the string is one spring from the top drive to the bit."""
+    sim = Simulator(case_params(case))
+    sim.advance(20_000)
+    s = sim.latest()
+    p = sim.params
+    assert s["surface_torque"] == pytest.approx(p.kt_lumped * (s["phi_t"] - s["phi2"]))
+    assert s["hook_load"] == pytest.approx(p.ka_lumped * (s["z_t"] - s["z2"]))
+    assert abs(s["surface_torque"]) > 100.0

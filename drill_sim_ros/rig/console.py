@@ -1,0 +1,148 @@
+"""The driller's console logic: keys to targets, and the readings shown (no ROS, no curses).
+
+Targets start from the rig's own state (bumpless): nothing is commanded until the console has
+heard the top drive and the weight on bit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+
+from ..analysis.metrics import stick_slip_severity
+from ..model.fields import field_errors, field_specs, param_field
+
+RPM = 2 * math.pi / 60          # rad/s per rpm
+_p = param_field
+
+
+@dataclass(frozen=True)
+class ConsoleSettings:
+    """Parameters of the teleop console (ROS parameters of the teleop node)."""
+
+    speed_step_rpm: float = _p(5.0, "rpm", "top-drive speed change per key press", 0.0, 100.0,
+                               open_lo=True)
+    wob_step_kn: float = _p(5.0, "kN", "weight-on-bit change per key press", 0.0, 500.0,
+                            open_lo=True)
+    drill_velocity: float = _p(0.006, "m/s", "block velocity of 'lower' (drilling ahead)", 0.0,
+                               1.0, open_lo=True)
+    hoist_velocity: float = _p(0.05, "m/s", "block velocity of 'hoist' (out of hole)", 0.0, 1.0,
+                               open_lo=True)
+    max_speed_rpm: float = _p(250.0, "rpm", "highest top-drive speed the console commands",
+                              0.0, 1000.0, open_lo=True)
+    max_wob_kn: float = _p(150.0, "kN", "highest weight on bit the console commands", 0.0,
+                           1e4, open_lo=True)
+    repeat_rate: float = _p(10.0, "Hz", "rate at which the commands are repeated (the rig's "
+                            "watchdog expects a live operator)", 0.5, 100.0)
+    ssi_window: float = _p(20.0, "s", "window of the stick-slip severity shown", 1.0, 600.0)
+
+    def __post_init__(self) -> None:
+        errors = list(field_errors(self, CONSOLE_SPECS))
+        if errors:
+            raise ValueError("invalid teleop settings: " + "; ".join(errors))
+
+
+CONSOLE_SPECS = {s.name: s for s in field_specs(ConsoleSettings)}
+
+KEYS = (("w / Up", "top-drive speed + step"), ("s / Down", "top-drive speed - step"),
+        ("d / Right", "WOB + step"), ("a / Left", "WOB - step"),
+        ("f", "lower the block (drill ahead)"), ("r", "hoist (out of hole)"),
+        ("h", "hold the block"), ("space", "SAFE STOP: rotation and WOB to zero"),
+        ("q", "quit (sends the safe stop)"))
+
+
+@dataclass
+class Targets:
+    theta: float          # rad/s
+    v0: float             # m/s
+    w0: float             # N
+
+
+@dataclass
+class Readings:
+    """What the console shows; None until heard."""
+
+    top_drive: float | None = None       # rad/s (applied)
+    block_velocity: float | None = None  # m/s
+    bit_speed: float | None = None       # rad/s
+    wob: float | None = None             # N applied on the bit (W_b)
+    applied_w0: float | None = None      # N commanded W0 in force (from mwd/state)
+    tob: float | None = None             # N m
+    depth: float | None = None           # m
+    flags: dict[str, object] = field(default_factory=dict)
+    _bit: deque = field(default_factory=deque)
+    _depth: deque = field(default_factory=deque)
+
+    def add_bit_speed(self, t: float, speed: float, window: float) -> None:
+        self.bit_speed = speed
+        self._bit.append((t, speed))
+        while self._bit and self._bit[0][0] < t - window:
+            self._bit.popleft()
+
+    def add_depth(self, t: float, depth: float, window: float = 10.0) -> None:
+        self.depth = depth
+        self._depth.append((t, depth))
+        while self._depth and self._depth[0][0] < t - window:
+            self._depth.popleft()
+
+    def ssi(self) -> float:
+        return stick_slip_severity([s for _, s in self._bit]) if len(self._bit) > 10 \
+            else math.nan
+
+    def rop(self) -> float:
+        """m/s over the last 10 s of bit depth."""
+        if len(self._depth) < 2 or self._depth[-1][0] == self._depth[0][0]:
+            return math.nan
+        (t0, z0), (t1, z1) = self._depth[0], self._depth[-1]
+        return (z1 - z0) / (t1 - t0)
+
+
+class Console:
+    """Key presses in, targets out."""
+
+    def __init__(self, settings: ConsoleSettings) -> None:
+        self.settings = settings
+        self.targets: Targets | None = None
+        self.readings = Readings()
+        self.last_action = "waiting for the rig (surface/top_drive, mwd/state)"
+
+    def adopt(self) -> bool:
+        """Take the rig's current state as the targets once it is known."""
+        r = self.readings
+        if self.targets is None and None not in (r.top_drive, r.block_velocity, r.applied_w0):
+            self.targets = Targets(r.top_drive, r.block_velocity, r.applied_w0)
+            self.last_action = "connected: targets taken from the rig"
+        return self.targets is not None
+
+    def press(self, key: str) -> bool:
+        """Apply one key; False means quit."""
+        if key == "q":
+            self.safe_stop()
+            return False
+        if self.targets is None:
+            return True
+        s, t = self.settings, self.targets
+        step, wob_step = s.speed_step_rpm * RPM, s.wob_step_kn * 1e3
+        actions = {
+            "w": lambda: setattr(t, "theta", min(t.theta + step, s.max_speed_rpm * RPM)),
+            "s": lambda: setattr(t, "theta", max(t.theta - step, 0.0)),
+            "d": lambda: setattr(t, "w0", min(t.w0 + wob_step, s.max_wob_kn * 1e3)),
+            "a": lambda: setattr(t, "w0", max(t.w0 - wob_step, 0.0)),
+            "f": lambda: setattr(t, "v0", s.drill_velocity),
+            "r": lambda: setattr(t, "v0", -s.hoist_velocity),
+            "h": lambda: setattr(t, "v0", 0.0),
+            " ": self.safe_stop,
+        }
+        if key in actions:
+            actions[key]()
+            if key != " ":
+                self.last_action = (f"key {key!r}: {t.theta / RPM:.0f} rpm, "
+                                    f"{t.w0 / 1e3:.0f} kN, block {t.v0 * 1e3:+.1f} mm/s")
+        return True
+
+    def safe_stop(self) -> None:
+        if self.targets is None:
+            self.targets = Targets(0.0, 0.0, 0.0)
+        self.targets.theta = self.targets.w0 = self.targets.v0 = 0.0
+        self.last_action = "SAFE STOP: rotation, WOB and block to zero"

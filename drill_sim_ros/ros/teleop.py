@@ -1,0 +1,175 @@
+"""teleop: the driller's keyboard console in a terminal.
+
+    ros2 run drill_sim_ros teleop
+    teleop --ros-args -r cmd/top_drive:=soft_torque/target   # drive through the controller
+
+Publishes cmd/top_drive and cmd/wob at `repeat_rate`, redraws the rig's readings in place and
+on quit, Ctrl-C or any error publishes the safe stop (rotation, WOB and block to zero) and
+restores the terminal.
+"""
+
+from __future__ import annotations
+
+import curses
+import math
+import sys
+import time
+
+import rclpy
+from geometry_msgs.msg import PointStamped, TwistStamped, WrenchStamped
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from std_msgs.msg import Bool, Float64MultiArray, Int8, UInt8
+
+from ..model.layout import SAMPLE_FIELDS
+from ..rig.console import CONSOLE_SPECS, KEYS, RPM, Console, ConsoleSettings
+from .env import confine_dds_to_localhost
+from .messages import COMMAND_QOS, SENSOR_QOS, STATUS_QOS
+from .parameters import declare_settings
+
+ARROWS = {curses.KEY_UP: "w", curses.KEY_DOWN: "s", curses.KEY_RIGHT: "d", curses.KEY_LEFT: "a"}
+W0_INDEX = SAMPLE_FIELDS.index("w0")
+MODE_NAMES = {1: "cutting", 2: "retracting", 3: "no progression", 4: "BIT BOUNCE", 5: "STICK"}
+SAFE_REPEATS = 5
+
+
+class TeleopNode(Node):
+    def __init__(self, **kwargs) -> None:
+        super().__init__("teleop", **kwargs)
+        self.settings = declare_settings(self, ConsoleSettings, CONSOLE_SPECS)
+        self.console = Console(self.settings)
+        self.top_drive = self.create_publisher(TwistStamped, "cmd/top_drive", COMMAND_QOS)
+        self.wob = self.create_publisher(WrenchStamped, "cmd/wob", COMMAND_QOS)
+        r = self.console.readings
+        self.create_subscription(TwistStamped, "surface/top_drive", self._on_top_drive,
+                                 SENSOR_QOS)
+        self.create_subscription(TwistStamped, "mwd/bit_twist", lambda m: r.add_bit_speed(
+            self._t(), m.twist.angular.z, self.settings.ssi_window), SENSOR_QOS)
+        self.create_subscription(WrenchStamped, "mwd/bit_load", self._on_bit_load, SENSOR_QOS)
+        self.create_subscription(PointStamped, "surface/bit_depth",
+                                 lambda m: r.add_depth(self._t(), m.point.z), SENSOR_QOS)
+        self.create_subscription(Float64MultiArray, "mwd/state", self._on_state, SENSOR_QOS)
+        for name, kind in (("bit_mode", UInt8), ("stick_slip", Bool), ("bit_bounce", Bool),
+                           ("wall_contact", Bool), ("whirl", Int8)):
+            self.create_subscription(kind, f"status/{name}",
+                                     lambda m, n=name: r.flags.__setitem__(n, m.data),
+                                     STATUS_QOS)
+
+    def _t(self) -> float:
+        return time.monotonic()
+
+    def _on_top_drive(self, msg: TwistStamped) -> None:
+        r = self.console.readings
+        r.top_drive, r.block_velocity = msg.twist.angular.z, msg.twist.linear.z
+
+    def _on_bit_load(self, msg: WrenchStamped) -> None:
+        r = self.console.readings
+        r.wob, r.tob = msg.wrench.force.z, msg.wrench.torque.z
+
+    def _on_state(self, msg: Float64MultiArray) -> None:
+        if len(msg.data) > W0_INDEX:
+            self.console.readings.applied_w0 = msg.data[W0_INDEX]
+
+    def publish_targets(self) -> None:
+        t = self.console.targets
+        if t is None:
+            return
+        stamp = self.get_clock().now().to_msg()
+        twist = TwistStamped()
+        twist.header.stamp = stamp
+        twist.twist.angular.z, twist.twist.linear.z = t.theta, t.v0
+        wrench = WrenchStamped()
+        wrench.header.stamp = stamp
+        wrench.wrench.force.z = t.w0
+        self.top_drive.publish(twist)
+        self.wob.publish(wrench)
+
+    def publish_safe_stop(self) -> None:
+        self.console.safe_stop()
+        for _ in range(SAFE_REPEATS):
+            self.publish_targets()
+            time.sleep(0.02)
+
+
+def fmt(value: float | None, scale: float = 1.0, spec: str = ".1f") -> str:
+    return "   --" if value is None or (isinstance(value, float) and math.isnan(value)) \
+        else format(value * scale, spec)
+
+
+def screen_lines(console: Console) -> list[str]:
+    r, t = console.readings, console.targets
+    flags = r.flags
+    mode = flags.get("bit_mode")
+    whirl = {1: "forward", -1: "BACKWARD", 0: "none"}.get(flags.get("whirl"), "--")
+    lines = [
+        "drill_sim_ros driller's console                       (keys below; q quits)",
+        "",
+        f"  top drive   {fmt(r.top_drive, 1 / RPM, '6.1f')} rpm    target "
+        f"{fmt(t.theta if t else None, 1 / RPM, '6.1f')} rpm",
+        f"  bit         {fmt(r.bit_speed, 1 / RPM, '6.1f')} rpm    SSI "
+        f"{fmt(r.ssi(), 1, '5.2f')} over {console.settings.ssi_window:.0f} s",
+        f"  WOB         {fmt(r.wob, 1e-3, '6.1f')} kN     target "
+        f"{fmt(t.w0 if t else None, 1e-3, '6.1f')} kN",
+        f"  TOB         {fmt(r.tob, 1e-3, '6.2f')} kN m",
+        f"  bit depth   {fmt(r.depth, 1, '8.3f')} m    ROP {fmt(r.rop(), 3600, '6.1f')} m/h   "
+        f"block {fmt(t.v0 if t else None, 1e3, '+6.1f')} mm/s",
+        f"  mode        {mode if mode is not None else '--'} "
+        f"({MODE_NAMES.get(mode, '--')})   stick-slip {flags.get('stick_slip', '--')}   "
+        f"bounce {flags.get('bit_bounce', '--')}",
+        f"  wall        contact {flags.get('wall_contact', '--')}   whirl {whirl}",
+        "",
+        f"  {console.last_action}",
+        "",
+    ]
+    lines += [f"  {key:<10} {what}" for key, what in KEYS]
+    return lines
+
+
+def run_console(stdscr, node: TeleopNode) -> None:
+    curses.curs_set(0)
+    stdscr.nodelay(True)
+    period = 1.0 / node.settings.repeat_rate
+    next_tick = time.monotonic()
+    while rclpy.ok(context=node.context):
+        rclpy.spin_once(node, timeout_sec=0.005)
+        key = stdscr.getch()
+        while key != -1:
+            name = ARROWS.get(key, chr(key) if 0 <= key < 256 else "")
+            if not node.console.press(name):
+                return
+            key = stdscr.getch()
+        if time.monotonic() >= next_tick:
+            next_tick += period
+            node.console.adopt()
+            node.publish_targets()
+            stdscr.erase()
+            height, width = stdscr.getmaxyx()
+            for row, line in enumerate(screen_lines(node.console)[:height - 1]):
+                stdscr.addnstr(row, 0, line, width - 1)
+            stdscr.refresh()
+
+
+def main(args: list[str] | None = None) -> int:
+    if not (sys.stdin.isatty() and sys.stdout.isatty()):
+        print("teleop: needs a terminal (stdin and stdout must be a tty); to command the rig "
+              "from a script, publish cmd/top_drive and cmd/wob (see msg_docs/)",
+              file=sys.stderr)
+        return 2
+    confine_dds_to_localhost()
+    rclpy.init(args=args)
+    node = TeleopNode()
+    try:
+        curses.wrapper(run_console, node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if rclpy.ok(context=node.context):
+            node.publish_safe_stop()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    print("teleop: safe stop sent (rotation, WOB and block to zero)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
