@@ -47,14 +47,16 @@ class Recording:
     metadata: dict[str, Any]
 
     def state(self) -> dict[str, np.ndarray]:
-        """/mwd/state as arrays named by its layout label (layout.SAMPLE_FIELDS), plus the
-        recording time 't' (s); empty if the topic was not recorded."""
+        """/mwd/state as arrays named by its layout label (layout.SAMPLE_FIELDS). 't' is the
+        recording time (s since the first message, monotonic across resets); the model's own
+        time, which ~/reset restarts, is 't_model'. Empty if the topic was not recorded."""
         series = self.topics.get(STATE_TOPIC)
         if series is None or "data" not in series.fields:
             return {}
         labels = str(series.fields["layout.dim.0.label"][0]).split(",")
         data = np.asarray(series.fields["data"], dtype=float)
         out = {name: data[:, i] for i, name in enumerate(labels) if i < data.shape[1]}
+        out["t_model"] = out.get("t", series.t)
         out["t"] = series.t
         return out
 
@@ -103,7 +105,7 @@ def load(path: str | Path, topics: set[str] | None = None,
         rows[msg.topic].append(flatten(decode(msg.data)))
         times[msg.topic].append(msg.log_time)
         if progress is not None and count % 5000 == 0:
-            progress(count, total)
+            progress(report.bytes_read, total)
     start = min((t[0] for t in times.values()), default=0)
     series = {topic: _series(topic, types[topic], times[topic], rows[topic], start)
               for topic in rows}

@@ -29,6 +29,7 @@ class ReadReport:
     """What reading found: message count, and where and why it stopped early."""
 
     messages: int = 0
+    bytes_read: int = 0       # file position reached (updated every 1000 messages and at end)
     complete: bool = False
     error: str = ""
     channels: dict[int, Channel] = field(default_factory=dict)
@@ -67,10 +68,13 @@ def read_messages(path: Path, topics: set[str] | None = None, report: ReadReport
                     if topics is not None and channel.topic not in topics:
                         continue
                     report.messages += 1
+                    if report.messages % 1000 == 0:
+                        report.bytes_read = stream.tell()
                     yield RecordedMessage(channel.topic, report.schemas.get(channel.schema_id),
                                           channel, record.log_time, record.publish_time,
                                           record.data)
             report.complete = True
+            report.bytes_read = stream.tell()
         except Exception as exc:      # truncated chunk, bad magic, CRC, decompression...
             report.error = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
 
