@@ -107,8 +107,13 @@ def run_benchmarks(memory_hours: float = 1.0, steps: int = 2_000_000) -> int:
                      f"RSS {before / 2**20:.1f} MiB before, {after / 2**20:.1f} MiB after "
                      f"({(after - before) / 2**10:+.0f} KiB); delay profile {profile:,} "
                      f"bytes; {wall:.0f} s wall"))
-    width = max(len(r[0]) for r in rows)
-    print("drill-sim bench")
+    print_table("drill-sim bench", rows)
+    return 0
+
+
+def print_table(title: str, rows: list[tuple[str, str]]) -> None:
+    """A title and aligned `label  value` rows."""
+    width = max(len(label) for label, _ in rows)
+    print(title)
     for label, value in rows:
         print(f"  {label:<{width}}  {value}")
-    return 0

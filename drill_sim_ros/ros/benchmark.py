@@ -14,6 +14,7 @@ import sys
 import time
 from dataclasses import dataclass
 
+from ..benchmark import print_table
 from .env import confine_dds_to_localhost
 
 BENCH_DOMAIN = "88"
@@ -159,10 +160,7 @@ def run_node_benchmarks(seconds: float = 60.0, free_seconds: float = 10.0,
                      f"{diag.get('commands_accepted', '?')} accepted"))
     finally:
         listener.close()
-    width = max(len(r[0]) for r in rows)
-    print("drill-sim bench --node (sim_node as a subprocess, scenario fig12b)")
-    for label, value in rows:
-        print(f"  {label:<{width}}  {value}")
+    print_table("drill-sim bench --node (sim_node as a subprocess, scenario fig12b)", rows)
     return 0
 
 
@@ -229,8 +227,5 @@ def run_recording_benchmarks(seconds: float = 20.0) -> int:
     played = int(out.stderr.split("played ")[1].split()[0])
     rows.append(("drill-sim play --rate 0", f"{played:,} messages in {wall:.2f} s "
                  f"({played / wall:,.0f} messages/s, process start included)"))
-    width = max(len(r[0]) for r in rows)
-    print("drill-sim bench --recording")
-    for label, value in rows:
-        print(f"  {label:<{width}}  {value}")
+    print_table("drill-sim bench --recording", rows)
     return 0

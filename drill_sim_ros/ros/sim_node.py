@@ -13,12 +13,10 @@ import dataclasses
 import sys
 import time
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped, WrenchStamped
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from std_srvs.srv import SetBool, Trigger
 
@@ -28,7 +26,7 @@ from ..rig.flags import FlagTracker
 from ..rig.pacing import Pacer
 from ..scenarios import ScenarioError, load_scenario
 from .diagnostics import RateWindow, diagnostics_message
-from .env import confine_dds_to_localhost
+from .env import run_node
 from .messages import COMMAND_QOS, RigPublishers, ns_from_stamp, stamp_from_ns
 from .parameters import declare_model_params, declare_rig_settings, split_changes
 from .recording import NodeRecorder, expand_path
@@ -150,6 +148,7 @@ class SimNode(Node):
                                    "drive and WOB ramp to 0, block stopped)")
         if self.paused or self.sim.status != 0:
             self.pacer.pause()
+            self.status_line.update(self)
             return
         steps = self.pacer.steps_for_tick(start)
         if self.rig.real_time_factor > 0:
@@ -272,23 +271,7 @@ class SimNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    confine_dds_to_localhost()
-    rclpy.init(args=args)
-    try:
-        node = SimNode()
-    except (ScenarioError, ValueError) as exc:
-        print(f"sim_node: error: {exc}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.close()
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(SimNode, "sim_node", (ScenarioError, ValueError), args)
 
 
 if __name__ == "__main__":

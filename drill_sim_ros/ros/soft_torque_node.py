@@ -14,16 +14,14 @@ from __future__ import annotations
 import dataclasses
 import sys
 
-import rclpy
 from geometry_msgs.msg import TwistStamped, WrenchStamped
 from rcl_interfaces.msg import SetParametersResult
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from std_srvs.srv import SetBool
 
 from ..model.fields import coerce_value
 from ..rig.soft_torque import SOFT_TORQUE_SPECS, SoftTorqueSettings
-from .env import confine_dds_to_localhost
+from .env import run_node
 from .messages import COMMAND_QOS, SENSOR_QOS, ns_from_stamp
 from .parameters import declare_settings
 
@@ -87,22 +85,7 @@ class SoftTorqueNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    confine_dds_to_localhost()
-    rclpy.init(args=args)
-    try:
-        node = SoftTorqueNode()
-    except ValueError as exc:
-        print(f"soft_torque: error: {exc}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run_node(SoftTorqueNode, "soft_torque", (ValueError,), args)
 
 
 if __name__ == "__main__":
