@@ -150,7 +150,13 @@ class SimNode(Node):
             self.pacer.pause()
             self.status_line.update(self)
             return
+        drops = self.pacer.stats.backlog_drops
         steps = self.pacer.steps_for_tick(start)
+        if self.pacer.stats.backlog_drops > drops:
+            self.get_logger().warning(
+                f"fell behind real time by more than max_backlog = {self.rig.max_backlog} s: "
+                f"dropped the backlog ({self.pacer.stats.dropped_sim_time:.3f} s of simulated "
+                "time skipped so far)", throttle_duration_sec=5.0)
         if self.rig.real_time_factor > 0:
             self._run_steps(steps)
         else:

@@ -146,3 +146,13 @@ def test_unknown_scenario_fails_with_a_clear_message(context):
 
 def test_status_qos_is_latched():
     assert isinstance(STATUS_QOS, QoSProfile) and STATUS_QOS.durability == 1
+
+
+def test_a_stall_drops_the_backlog_instead_of_catching_up(make_rig):
+    rig = make_rig(scenario="fig12b", real_time_factor=1.0, max_backlog=0.1)
+    rig.spin_for(0.5)
+    before = rig.node.sim_time
+    time.sleep(0.6)                                 # the process stalls (the executor waits)
+    rig.spin_for(0.3)
+    assert rig.node.pacer.stats.backlog_drops >= 1
+    assert rig.node.sim_time - before < 0.3 + 0.2   # not the 0.9 s a catch-up would run
