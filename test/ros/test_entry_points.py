@@ -32,12 +32,13 @@ def wait_for_bit_twist(context, timeout: float = 30.0) -> Probe:
     return probe
 
 
-def run_until_publishing(command: list[str], context, env: dict | None = None) -> Probe:
+def run_until_publishing(command: list[str], context, env: dict | None = None,
+                         timeout: float = 60.0) -> Probe:
     """Start `command`, wait until it publishes, then Ctrl-C it; it must exit with 0."""
     proc = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             text=True)
     try:
-        probe = wait_for_bit_twist(context)
+        probe = wait_for_bit_twist(context, timeout)
     finally:
         proc.send_signal(signal.SIGINT)
         out, _ = proc.communicate(timeout=20)
@@ -85,8 +86,9 @@ def test_colcon_build_gives_the_ros2_run_layout_and_it_runs(tmp_path, context):
     assert (prefix / "share" / "drill_sim_ros" / "config" / "sim_node.yaml").exists()
     site = next(prefix.glob("lib/python3*/site-packages"))
     env = dict(os.environ, PYTHONPATH=str(site), AMENT_PREFIX_PATH=str(prefix))
+    # a new install location has no JIT cache yet: the first start compiles the kernel
     run_until_publishing([str(executable), "--ros-args", "-p", "scenario:=fig10a"], context,
-                         env=env)
+                         env=env, timeout=180.0)
 
 
 def test_live_status_line_in_a_terminal(tmp_path):
