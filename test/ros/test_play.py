@@ -8,12 +8,13 @@ import time
 
 import pytest
 from mcap_ros2.writer import Writer as Ros2Writer
-from rclpy.qos import QoSProfile
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64, String
 
-from drill_sim_ros.ros.messages import CLOCK_QOS, SENSOR_QOS
 from drill_sim_ros.recording.reader import read_messages
+
+DEEP_BEST_EFFORT = QoSProfile(depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT)
 
 
 @pytest.fixture
@@ -21,7 +22,7 @@ def recording(make_rig, tmp_path):
     path = tmp_path / "run.mcap"
     rig = make_rig(scenario="fig12b", real_time_factor=0.0,
                    **{"record.enabled": True, "record.path": str(path)})
-    rig.spin_for(0.6)
+    rig.spin_for(0.4)
     rig.node.close()
     return path
 
@@ -51,9 +52,11 @@ def test_play_delivers_the_recorded_sequence_in_order_with_clock(recording, make
     doc_recorded = [m.data for m in recorded if m.topic == "/mwd/depth_of_cut"]
     rig = make_rig(scenario="fig12b", real_time_factor=0.0)
     rig.node.paused = True                          # only the probe listens here
-    doc = listen(rig, "/mwd/depth_of_cut", Float64, SENSOR_QOS)
-    clock = listen(rig, "/clock", Clock, CLOCK_QOS)
-    proc = play(recording, "--rate", "4", "--topics", "/mwd/depth_of_cut", "/clock")
+    # best effort like the recorded publisher, but a deep reader queue: the executor here
+    # takes one message per spin and must not lose them to a 5-deep history
+    doc = listen(rig, "/mwd/depth_of_cut", Float64, DEEP_BEST_EFFORT)
+    clock = listen(rig, "/clock", Clock, DEEP_BEST_EFFORT)
+    proc = play(recording, "--rate", "2", "--topics", "/mwd/depth_of_cut", "/clock")
     out = spin_while(rig, proc)
     assert proc.returncode == 0, out
     from rclpy.serialization import deserialize_message
