@@ -26,9 +26,9 @@ class RigSettings:
                              "clock)", 1e-4, 1.0)
     real_time_factor: float = _p(1.0, "1", "simulated seconds per wall second; 0 runs as fast "
                                  "as possible", 0.0, 1000.0, runtime=True)
-    max_backlog: float = _p(0.1, "s", "wall time the simulation may fall behind before the "
-                            "backlog is dropped (and counted)", 0.0, 10.0, open_lo=True,
-                            runtime=True)
+    max_backlog: float = _p(0.5, "s", "wall time the simulation may fall behind (a stalled "
+                            "process or VM) and still catch up; beyond it the backlog is "
+                            "dropped and counted", 0.0, 10.0, open_lo=True, runtime=True)
     publish_rate: float = _p(100.0, "Hz", "rate of the mwd/ and surface/ topics, in simulated "
                              "time", 0.0, 1e4, open_lo=True)
     status_rate: float = _p(1.0, "Hz", "rate at which the latched status/ flags are repeated "

@@ -95,6 +95,19 @@ class Listener:
         self.context.try_shutdown()
 
 
+def sleep_loop_lateness(seconds: float = 10.0, period: float = 0.01) -> tuple[float, float]:
+    """(p50, p99) in ms of how late a bare Python loop sleeping to a 10 ms schedule wakes up:
+    the floor the machine itself sets for any timer, measured in the same run."""
+    late = []
+    due = time.monotonic()
+    for _ in range(int(seconds / period)):
+        due += period
+        time.sleep(max(0.0, due - time.monotonic()))
+        late.append(time.monotonic() - due)
+    late.sort()
+    return 1e3 * late[len(late) // 2], 1e3 * late[int(0.99 * len(late))]
+
+
 def start_node(params: dict[str, object]) -> subprocess.Popen:
     args = [sys.executable, "-m", "drill_sim_ros.ros.sim_node", "--ros-args"]
     for key, value in params.items():
@@ -133,6 +146,7 @@ def run_node_benchmarks(seconds: float = 60.0, free_seconds: float = 10.0,
                         flood_seconds: float = 10.0) -> int:
     os.environ.setdefault("ROS_DOMAIN_ID", BENCH_DOMAIN)
     confine_dds_to_localhost()
+    floor_p50, floor_p99 = sleep_loop_lateness()
     listener = Listener()
     rows = []
     try:
@@ -146,6 +160,8 @@ def run_node_benchmarks(seconds: float = 60.0, free_seconds: float = 10.0,
                                           f"{diag.get('tick_lateness_p99_ms', '?')} ms"),
             ("  overruns / backlog drops", f"{diag.get('overruns', '?')} / "
                                            f"{diag.get('backlog_drops', '?')}"),
+            ("  machine floor: bare sleep loop", f"p50 {floor_p50:.3f} / p99 {floor_p99:.3f} ms "
+                                                 "late (no ROS, same run)"),
             ("start-up to first MWD message", f"{startup:.2f} s (JIT cache warm)"),
         ]
         a, b, _, _, _ = run_case(listener, {"real_time_factor": 0.0}, free_seconds)
