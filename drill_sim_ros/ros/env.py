@@ -32,6 +32,10 @@ def run_node(make_node, name: str, refused: tuple[type[BaseException], ...] = (V
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        if rclpy.ok(context=node.context):
+            raise                    # a real failure while running
+        # else: Ctrl-C or SIGTERM shut the context down while a callback was publishing
     finally:
         close = getattr(node, "close", None)
         if close is not None:
