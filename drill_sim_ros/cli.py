@@ -82,6 +82,8 @@ def build_parser() -> argparse.ArgumentParser:
                          ".mcap, plus _analysis)")
     analyze.add_argument("--window", type=float, default=20.0,
                          help="SSI window length in seconds (default 20)")
+    analyze.add_argument("--skip", type=float, default=0.0,
+                         help="seconds of start-up left out of the metrics (default 0)")
     analyze.add_argument("--quiet", action="store_true", help="no progress bar")
     recover = sub.add_parser("recover", help="rewrite a damaged recording as a whole file",
                              description="Copy every readable message of a truncated or "
@@ -198,7 +200,8 @@ def print_run_report(trace: Trace, skip: float) -> None:
 def command_analyze(args: argparse.Namespace) -> int:
     from .analysis.report import analyze
     out = args.out or args.file.with_name(args.file.stem + "_analysis")
-    result = analyze(args.file, out, window=args.window, progress=not args.quiet)
+    result = analyze(args.file, out, window=args.window, progress=not args.quiet,
+                     skip=args.skip)
     print(result.text())
     return 0 if result.complete else 1
 

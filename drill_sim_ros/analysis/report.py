@@ -93,11 +93,12 @@ def format_metric(key: str, value: float) -> str:
 
 
 def analyze(path: str | Path, out_dir: str | Path, window: float = 20.0,
-            progress: bool = True) -> AnalysisResult:
+            progress: bool = True, skip: float = 0.0) -> AnalysisResult:
     """Load `path`, compute the metrics over every /mwd/state sample, write the plots,
     index.html and summary.md into `out_dir` (created; files of the same names replaced).
 
-    window: SSI window length (s). Raises ValueError when the file has no usable /mwd/state
+    window: SSI window length (s); skip: seconds of start-up left out of the metrics (the
+    plots show everything). Raises ValueError when the file has no usable /mwd/state
     and OSError when it cannot be read at all. A truncated file is analysed up to the
     damage and marked `complete=False`.
     """
@@ -106,8 +107,14 @@ def analyze(path: str | Path, out_dir: str | Path, window: float = 20.0,
         raise ValueError(f"--window must be a positive number of seconds, got {window}")
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such recording")
+    if not (skip >= 0 and math.isfinite(skip)):
+        raise ValueError(f"--skip must be a non-negative number of seconds, got {skip}")
     rec = _load(path, progress)
-    state = _checked_state(rec)
+    full = _checked_state(rec)
+    state = {k: v[full["t"] >= full["t"][0] + skip] for k, v in full.items()}
+    if len(state["t"]) < 2:
+        raise ValueError(f"--skip {skip} s leaves no samples: the recording spans "
+                         f"{full['t'][-1] - full['t'][0]:.2f} s")
     model = rec.metadata.get("model") if isinstance(rec.metadata.get("model"), dict) else {}
     whirl_min = float(model.get("whirl_speed_min", SimParams().whirl_speed_min))
     metrics = M.drilling_summary(state, whirl_min)
@@ -115,9 +122,11 @@ def analyze(path: str | Path, out_dir: str | Path, window: float = 20.0,
     metrics.update(duration=float(state["t"][-1] - state["t"][0]),
                    samples=float(len(state["t"])), mean_rop_m_per_h=metrics["mean_rop"] * 3600)
     windows = M.ssi_per_window(state["t"], state["phi2_dot"], window)
-    notes = _notes(rec, state, model)
+    notes = _notes(rec, full, model)
     out_dir.mkdir(parents=True, exist_ok=True)
-    plots = _plots(state, out_dir, rec, model)
+    plots = _plots(full, out_dir, rec, model)
+    if skip:
+        notes.append(f"metrics over t >= {skip:g} s (the first {skip:g} s are start-up)")
     result = AnalysisResult(metrics, windows, plots, out_dir / "index.html",
                             rec.report.complete, path, notes)
     write_pages(out_dir, f"Drilling analysis of {path.name}", _sections(result, rec, window))

@@ -176,3 +176,16 @@ def test_mode_spans_cover_the_runs():
     assert spans[1].tolist() == [[0.0, 1.0], [2.5, 0.5]]
     assert spans[5].tolist() == [[1.0, 1.5]]
     assert spans[3].tolist() == [[3.0, 0.5]]
+
+
+def test_skip_leaves_the_start_up_out_of_the_metrics_only(recording, result, tmp_path):
+    skipped = analyze(recording, tmp_path / "skip", window=5.0, progress=False, skip=2.0)
+    assert skipped.metrics["duration"] == pytest.approx(result.metrics["duration"] - 2.0,
+                                                        abs=0.02)
+    assert skipped.metrics["samples"] < result.metrics["samples"]
+    assert len(skipped.plots) == len(result.plots)           # the plots still show it all
+    assert "metrics over t >= 2 s" in skipped.text()
+    with pytest.raises(ValueError, match="--skip"):
+        analyze(recording, tmp_path / "bad", skip=-1.0, progress=False)
+    with pytest.raises(ValueError, match="leaves no samples"):
+        analyze(recording, tmp_path / "bad", skip=1e6, progress=False)
