@@ -190,7 +190,8 @@ def print_run_report(trace: Trace, skip: float) -> None:
         ("whirl forward / backward (time)", f"{100 * m['whirl_forward_share']:.0f} % / "
                                             f"{100 * m['whirl_backward_share']:.0f} %"),
         ("net whirl revolutions", f"{m['whirl_net_revolutions']:.1f}"),
-        ("max |whirl speed| / theta", f"{m['whirl_max_ratio']:.2f}"),
+        ("max |whirl speed| / theta", f"{m['whirl_max_ratio']:.2f} (in wall contact: "
+                                      f"{m['whirl_max_ratio_in_contact']:.2f})"),
     ]
     width = max(len(r[0]) for r in rows)
     for label, value in rows:

@@ -145,7 +145,22 @@ def drilling_summary(series: dict[str, np.ndarray], min_whirl_speed: float = 0.1
     }
     summary.update({f"quadrant_{k}": float(v) for k, v in zip(("I", "II", "III", "IV"), quads)})
     summary.update({f"whirl_{k}": v for k, v in whirl.as_dict().items()})
+    summary["whirl_max_ratio_in_contact"] = max_ratio_in_contact(
+        series["psi_dot"], series["penetration"], series["theta"])
     return summary
+
+
+def max_ratio_in_contact(psi_dot: np.ndarray, penetration: np.ndarray,
+                         theta: np.ndarray | float) -> float:
+    """max |psi_dot| / mean theta over the samples with the pipe in the wall: the whirl speed
+    of Fig. 13 without the spikes of psi_dot = (x1 y1_dot - y1 x1_dot) / beta^2 when the pipe
+    centre passes near the borehole axis. nan without contact."""
+    psi_dot = np.asarray(psi_dot, dtype=float)
+    contact = np.asarray(penetration, dtype=float) > 0.0
+    mean_theta = float(np.mean(theta)) if np.size(theta) else math.nan
+    if not contact.any() or not mean_theta:
+        return math.nan
+    return float(np.max(np.abs(psi_dot[contact]))) / abs(mean_theta)
 
 
 def local_maxima(x: np.ndarray) -> np.ndarray:

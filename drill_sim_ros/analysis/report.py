@@ -45,10 +45,12 @@ METRIC_ROWS: dict[str, tuple[str, str, float, str]] = {
     "whirl_net_revolutions": ("net whirl revolutions (counter-clockwise +)", "", 1.0, ".1f"),
     "whirl_max_abs_psi_dot": ("max |whirl speed|", "rad/s", 1.0, ".1f"),
     "whirl_max_ratio": ("max |whirl speed| / mean top-drive speed", "", 1.0, ".2f"),
+    "whirl_max_ratio_in_contact": ("max |whirl speed| in wall contact / mean top-drive speed",
+                                   "", 1.0, ".2f"),
 }
 TERMINAL_KEYS = ("duration", "ssi", "stick_fraction", "mode_4", "bit_speed_min",
                  "bit_speed_max", "mean_rop", "contact_fraction", "whirl_forward_share",
-                 "whirl_backward_share", "whirl_max_ratio")
+                 "whirl_backward_share", "whirl_max_ratio_in_contact")
 
 
 @dataclass

@@ -89,3 +89,10 @@ def test_local_maxima_and_stroboscopic_sampling():
     assert M.local_maxima(x) == pytest.approx(np.ones(10), abs=1e-5)
     strobe = M.stroboscopic(t, x, 1.0)
     assert strobe == pytest.approx(np.zeros(10), abs=1e-9)
+
+
+def test_whirl_ratio_in_contact_ignores_spikes_near_the_axis():
+    psi_dot = np.array([300.0, -12.0, -15.0, 2.0])      # 300: the centre crossing the axis
+    penetration = np.array([-0.03, 0.001, 0.002, -0.01])
+    assert M.max_ratio_in_contact(psi_dot, penetration, 10.0) == pytest.approx(1.5)
+    assert math.isnan(M.max_ratio_in_contact(psi_dot, -np.ones(4), 10.0))

@@ -251,7 +251,7 @@ def test_sec5_5pi_permanent_contact_steady_backward_whirl_speed_up_to_15_theta()
     m = run_preset("fig12d")
     assert m["contact_fraction"] > 0.95
     assert m["whirl_backward_share"] > 0.95
-    assert 1.3 < m["whirl_max_ratio"] < 1.8
+    assert 1.3 < m["whirl_max_ratio_in_contact"] < 1.8
 
 
 # --- Section 5, theta = 8 pi / 3 (Figs. 14-15) ------------------------------------------------
