@@ -23,6 +23,7 @@ from typing import Any
 import yaml
 
 from .model.cases import CASES, case_params
+from .model.fields import coerce_value
 from .model.params import FIELD_SPECS, SimParams, parse_number
 
 SCENARIO_KEYS = {"figure", "case", "claim", "duration", "overrides"}
@@ -134,8 +135,5 @@ def _override_value(key: str, value: Any) -> Any:
     if spec is None:
         raise ValueError(f"unknown parameter {key!r} in overrides; see 'drill-sim params'")
     if spec.kind in (float, int) and isinstance(value, str):
-        number = parse_number(value)
-        return int(number) if spec.kind is int and number.is_integer() else number
-    if spec.kind is float and isinstance(value, int) and not isinstance(value, bool):
-        return float(value)
-    return value
+        value = parse_number(value)
+    return coerce_value(spec, value)
