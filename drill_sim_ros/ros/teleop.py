@@ -162,6 +162,10 @@ def main(args: list[str] | None = None) -> int:
         curses.wrapper(run_console, node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        if rclpy.ok(context=node.context):
+            raise                    # a real failure (the safe stop is still sent below)
+        # else: a stop signal shut the context down while the console was publishing
     finally:
         if rclpy.ok(context=node.context):
             node.publish_safe_stop()
