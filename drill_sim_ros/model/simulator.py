@@ -120,13 +120,13 @@ class Simulator:
         (rad/s), block velocity v0 (m/s) or weight on bit w0 (N) from the next step on.
         Values are checked against the parameter ranges; a bad one raises ValueError and
         changes nothing."""
-        changes = {k: float(v) for k, v in (("theta", theta), ("v0", v0), ("w0", w0),
-                                             ("theta_amp", theta_amp),
-                                             ("theta_freq", theta_freq)) if v is not None}
+        changes = {k: v for k, v in (("theta", theta), ("v0", v0), ("w0", w0),
+                                     ("theta_amp", theta_amp), ("theta_freq", theta_freq))
+                   if v is not None}
         errors = [e for e in (field_error(FIELD_SPECS[k], v) for k, v in changes.items()) if e]
         if errors:
             raise ValueError("; ".join(errors))
-        self._inputs.update(changes)
+        self._inputs.update({k: float(v) for k, v in changes.items()})
         self._v0[0] = self._inputs["v0"]
         self._w0[0] = self._inputs["w0"]
 

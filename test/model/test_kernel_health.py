@@ -222,3 +222,12 @@ def test_lumped_surface_readings_are_the_string_spring(case):
     assert s["surface_torque"] == pytest.approx(p.kt_lumped * (s["phi_t"] - s["phi2"]))
     assert s["hook_load"] == pytest.approx(p.ka_lumped * (s["z_t"] - s["z2"]))
     assert abs(s["surface_torque"]) > 100.0
+
+
+@pytest.mark.parametrize("value", ["abc", True, math.nan, 1e9])
+def test_bad_inputs_are_refused_naming_the_field_and_change_nothing(value):
+    sim = Simulator(case_params("III"))
+    before = sim.inputs
+    with pytest.raises(ValueError, match="theta"):
+        sim.set_inputs(theta=value)
+    assert sim.inputs == before
