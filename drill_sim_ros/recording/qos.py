@@ -6,19 +6,15 @@ as {sec, nsec}; `ros2 bag play` uses it to recreate the publishers' QoS.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import yaml
 
-HISTORY = {"system_default": 0, "keep_last": 1, "keep_all": 2}
-RELIABILITY = {"system_default": 0, "reliable": 1, "best_effort": 2}
-DURABILITY = {"system_default": 0, "transient_local": 1, "volatile": 2}
-LIVELINESS = {"system_default": 0, "automatic": 1, "manual_by_topic": 3}
-
-
 @dataclass(frozen=True)
 class QosProfile:
-    """One offered QoS profile with the integer policy values of rmw."""
+    """One offered QoS profile with the integer policy values of rmw (history 1 keep last,
+    2 keep all; reliability 1 reliable, 2 best effort; durability 1 transient local,
+    2 volatile; liveliness 1 automatic; 0 is the system default for each)."""
 
     history: int
     depth: int
@@ -69,6 +65,3 @@ def _ns(d) -> int:
         return 0
     return int(d["sec"]) * 1_000_000_000 + int(d["nsec"])
 
-
-def as_dict(profile: QosProfile) -> dict:
-    return asdict(profile)

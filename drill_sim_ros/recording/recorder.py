@@ -41,10 +41,6 @@ class BackgroundRecorder:
         self._thread = threading.Thread(target=self._run, name="mcap-recorder", daemon=True)
         self._thread.start()
 
-    @property
-    def active(self) -> bool:
-        return not self.stats.error and self._thread.is_alive()
-
     def submit(self, topic: str, type_name: str, qos_yaml: str, log_time_ns: int,
                data: bytes) -> None:
         """Queue one serialized message; drops (and counts) it when the queue is full."""
