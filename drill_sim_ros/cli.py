@@ -5,6 +5,7 @@ analyse recordings, benchmark.
     drill-sim analyze fig10a.npz --paper-figure
     drill-sim scenarios
     drill-sim params
+    drill-sim sweep case3_theta_w0 --out maps/case3
     drill-sim bench
 """
 
@@ -26,6 +27,7 @@ from .model.params import FIELD_SPECS, SimParams, parse_assignment
 from .progress import ProgressBar
 from .rig.settings import RigSettings
 from .scenarios import Scenario, ScenarioError, list_scenarios, load_scenario
+from .sweep.command import add_sweep_parser
 
 DEFAULT_SCENARIO = RigSettings().scenario      # the node's default: one that reproduces
 MAX_STEPS = 10 ** 12                           # about a day of stepping at 100 ns/step
@@ -110,6 +112,7 @@ def build_parser() -> argparse.ArgumentParser:
                              "killed recording into a new, indexed MCAP file.")
     recover.add_argument("file", type=Path, help="the damaged .mcap file")
     recover.add_argument("--out", type=Path, help="the new file (default: FILE.recovered.mcap)")
+    add_sweep_parser(sub)
     bench = sub.add_parser("bench", help="benchmark the kernel (ns/step, RTF, start-up, memory)",
                            description="Print a table: ns/step of the full model (Sec. 5, "
                            "dt = 1e-5) compiled and with JIT disabled, steps/s, real-time "
@@ -126,6 +129,12 @@ def build_parser() -> argparse.ArgumentParser:
                        "node, playback at --rate 0 (about 1 min)")
     bench.add_argument("--seconds", type=float, default=60.0,
                        help="with --node: length of the real-time measurement (default 60)")
+    bench.add_argument("--sweep", action="store_true",
+                       help="benchmark drill-sim sweep: ensemble speed-up, Dask overhead, a "
+                       "map of --sweep-points 60 s points, memory of 60 s and 600 s points "
+                       "(about 8 min on 2 cores)")
+    bench.add_argument("--sweep-points", type=int, default=1000,
+                       help="with --sweep: points of the timed map (default 1000; 0 skips it)")
     return parser
 
 
@@ -145,6 +154,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             return command_analyze(args)
         if args.command == "recover":
             return command_recover(args)
+        if args.command == "sweep":
+            from .sweep.command import command_sweep
+            return command_sweep(args)
         return command_bench(args)
     except BrokenPipeError:             # output piped into head or less and closed early
         sys.stderr.close()
@@ -281,6 +293,9 @@ def command_bench(args: argparse.Namespace) -> int:
         raise ValueError(f"--steps must be a positive number of steps, got {args.steps}")
     non_negative("--memory-hours", args.memory_hours, "hours")
     positive("--seconds", args.seconds)
+    if args.sweep:
+        from .sweep.bench import run_sweep_benchmarks
+        return run_sweep_benchmarks(map_points=args.sweep_points)
     if args.recording:
         from .ros.benchmark import run_recording_benchmarks
         return run_recording_benchmarks(seconds=min(args.seconds, 20.0))

@@ -30,9 +30,7 @@ class ProgressBar:
         if elapsed < self.delay:
             return
         frac = min(done / total, 1.0) if total else 1.0
-        eta = elapsed * (1 - frac) / frac if frac > 0 else float("inf")
-        text = (f"{self._bar(frac)} {100 * frac:5.1f} % {done:.1f}/{total:.1f} {self.unit} "
-                f"elapsed {elapsed:.0f} s, eta {eta:.0f} s")
+        text = self.text(done, total, elapsed)
         if self.stream.isatty():
             self.stream.write("\r" + text)
         elif int(frac * 10) > self._last_decile:
@@ -40,6 +38,13 @@ class ProgressBar:
             self.stream.write(text + "\n")
         self.stream.flush()
         self._shown = True
+
+    def text(self, done: float, total: float, elapsed: float) -> str:
+        """The bar's line for `done` of `total` after `elapsed` s of wall time."""
+        frac = min(done / total, 1.0) if total else 1.0
+        eta = elapsed * (1 - frac) / frac if frac > 0 else float("inf")
+        return (f"{self._bar(frac)} {100 * frac:5.1f} % {done:.1f}/{total:.1f} {self.unit} "
+                f"elapsed {elapsed:.0f} s, eta {eta:.0f} s")
 
     def close(self) -> None:
         if self._shown and self.stream.isatty():

@@ -1,0 +1,171 @@
+"""One batch of sweep points, run where it lands (a Dask worker, or this process): the batched
+kernel steps every point together, each point keeps a bounded decimated series of the
+quantities the judgement reads, and each is then judged exactly as `drill-sim run` judges a
+run (analysis.motion.judge_motion, the same samples bit for bit).
+
+    rows = run_batch(BatchJob(0, points, steps, decimation, skip=None, lyapunov=0.0,
+                              control_rate=100.0, duration=60.0))
+
+No Dask here: execute.py sends these jobs to the workers.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import socket
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..analysis.attractor import cycle_maxima
+from ..analysis.lyapunov import largest_lyapunov
+from ..analysis.motion import Motion, MotionContext, judge_motion
+from ..model import layout as L
+from ..model.ensemble import Ensemble
+from ..model.params import SimParams
+from ..model.simulator import Simulator
+from .controllers import TopDriveController, make_controller
+from .regime import NOT_JUDGED, regime_of
+from .version import code_version
+
+# the series analysis.motion.judge_motion reads (settling, metrics, periodicity)
+KEPT_FIELDS = ("t", "phi2_dot", "phi1_dot", "mode", "z2", "penetration", "x1", "y1", "psi",
+               "psi_dot", "theta")
+KEPT = np.array([L.SAMPLE_FIELDS.index(name) for name in KEPT_FIELDS])
+CHUNK_SECONDS = 0.5               # kernel calls between two reads of the traces
+MIN_SAMPLES = 10                  # to judge a motion (as drill-sim run)
+MAX_SECTION_VALUES = 200          # cycle maxima kept per point for the bifurcation diagram
+
+
+@dataclass(frozen=True)
+class PointJob:
+    index: int
+    params: SimParams
+    controller: str = "none"
+
+
+@dataclass(frozen=True)
+class BatchJob:
+    """Points that share dt (so one ensemble), their step count and sample decimation, and
+    how to judge them."""
+
+    number: int
+    points: tuple[PointJob, ...]
+    steps: int
+    decimation: int
+    skip: float | None            # s of start-up skipped; None: detected
+    lyapunov: float | None        # twin-run seconds; None: as drill-sim run
+    control_rate: float           # Hz
+    duration: float               # s
+
+
+def run_batch(job: BatchJob) -> list[dict[str, Any]]:
+    """One row per point (see rows_of): metrics, regime, status, wall time."""
+    started = time.perf_counter()
+    ens = Ensemble([p.params for p in job.points])
+    laws = [make_controller(p.controller, p.params) if p.controller != "none" else None
+            for p in job.points]
+    for sim, law in zip(ens.members, laws):
+        if law is not None:
+            law.reset()
+            if law.drive_params():
+                sim.set_params(**law.drive_params())
+    series = _advance(ens, laws, job)
+    kernel_wall = time.perf_counter() - started
+    rows = [_row(job, point, sim, data, law is not None)
+            for point, sim, data, law in zip(job.points, ens.members, series, laws)]
+    wall = time.perf_counter() - started
+    worker = f"{socket.gethostname()}:{os.getpid()}"
+    for row in rows:
+        row.update(wall_time=wall / len(rows), kernel_wall_time=kernel_wall / len(rows),
+                   batch=job.number, batch_points=len(rows), worker=worker,
+                   code_version=code_version())
+    return rows
+
+
+def _advance(ens: Ensemble, laws: list[TopDriveController | None], job: BatchJob
+             ) -> list[np.ndarray]:
+    """Step the ensemble for job.steps, a control period at a time when a member has a
+    controller (each controller then sets its member's speed from the latest sample), and
+    keep every member's samples of KEPT_FIELDS."""
+    dt = ens.dt
+    controlled = any(law is not None for law in laws)
+    period = max(1, int(round(1.0 / (job.control_rate * dt)))) if controlled else \
+        max(1, int(CHUNK_SECONDS / dt))
+    kept = np.zeros((len(ens), job.steps // job.decimation + 1, KEPT.size))
+    filled = np.zeros(len(ens), dtype=np.int64)
+    targets = [p.params.theta for p in job.points]
+    done = 0
+    while done < job.steps and any(s == L.STATUS_OK for s in ens.status):
+        n = min(period, job.steps - done)
+        out = ens.advance(n, job.decimation)
+        for i, trace in enumerate(out.traces):
+            kept[i, filled[i]:filled[i] + len(trace)] = trace[:, KEPT]
+            filled[i] += len(trace)
+        done += n
+        for sim, law, target in zip(ens.members, laws, targets):
+            if law is not None and sim.status == L.STATUS_OK:
+                sim.set_inputs(theta=law.command(target, sim.latest(), sim.time))
+    return [kept[i, :filled[i]] for i in range(len(ens))]
+
+
+def _row(job: BatchJob, point: PointJob, sim: Simulator, data: np.ndarray,
+         controlled: bool) -> dict[str, Any]:
+    stats = sim.read_stats(reset=False)
+    row: dict[str, Any] = {
+        "point": point.index, "status": sim.status, "status_message": sim.status_message(),
+        "steps": stats.steps, "simulated_time": stats.elapsed, "samples": len(data),
+        "sample_interval": job.decimation * point.params.dt}
+    if len(data) < MIN_SAMPLES:
+        return {**row, "motion": "too short", "torsion": NOT_JUDGED, "whirl": "",
+                "regime": NOT_JUDGED, "section_values": []}
+    series = {name: data[:, j] for j, name in enumerate(KEPT_FIELDS)}
+    context = MotionContext.of(point.params)
+    try:
+        motion = judge_motion(series, context, job.skip)
+        twin = 0.0 if controlled else _twin_seconds(job, motion, sim)
+        if twin:
+            motion = judge_motion(series, context, job.skip, largest_lyapunov(sim, twin))
+    except (ValueError, ArithmeticError) as exc:
+        return {**row, "motion": "not judged", "torsion": NOT_JUDGED, "whirl": "",
+                "regime": f"{NOT_JUDGED}: {exc}", "section_values": []}
+    return {**row, **_judgement(motion, point.params, series, context)}
+
+
+def _twin_seconds(job: BatchJob, motion: Motion, sim: Simulator) -> float:
+    from ..cli import twin_seconds                     # the rule of drill-sim run
+    return twin_seconds(job.lyapunov, job.duration, motion.kind, sim.status == L.STATUS_OK)
+
+
+def _judgement(motion: Motion, params: SimParams, series: dict[str, np.ndarray],
+               context: MotionContext) -> dict[str, Any]:
+    m = motion.metrics
+    t = series["t"]
+    after = t >= motion.start
+    span = float(t[after][-1] - t[after][0]) if after.sum() > 1 else 0.0
+    regime = regime_of(m, context.lateral, span)
+    est = motion.lyapunov
+    return {**m, "rop_over_v0": m["mean_rop"] / params.v0 if params.v0 and params.axial
+            else math.nan,
+            "settled": motion.settling.settled, "metrics_start": motion.start,
+            "metrics_span": span, "motion": motion.kind,
+            "period_terms": motion.periodicity.terms,
+            "lyapunov": est.exponent if est else math.nan,
+            "lyapunov_low": est.low if est else math.nan,
+            "lyapunov_high": est.high if est else math.nan,
+            "lyapunov_verdict": est.verdict if est else "",
+            "torsion": regime.torsion, "whirl": regime.whirl, "regime": regime.text,
+            "section_values": section_values(motion, series)}
+
+
+def section_values(motion: Motion, series: dict[str, np.ndarray]) -> list[float]:
+    """The bit-speed maximum of each oscillation cycle after settling (the last
+    MAX_SECTION_VALUES), or the settled bit speed itself when it does not oscillate."""
+    after = series["t"] >= motion.start
+    t, bit = series["t"][after], series["phi2_dot"][after]
+    if motion.steady or t.size < 3:
+        return [float(np.mean(bit))] if bit.size else []
+    return [float(v) for v in cycle_maxima(t, bit).values[-MAX_SECTION_VALUES:]]

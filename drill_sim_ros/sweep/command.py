@@ -1,0 +1,214 @@
+"""`drill-sim sweep`: stability maps of the model over any parameters, on Dask distributed.
+
+    drill-sim sweep case3_theta_w0 --out maps/case3            # a preset of config/sweeps/
+    drill-sim sweep --base fig10a --axis theta=4:14:41 --axis w0=30e3,45e3,60e3 \\
+        --duration 60 --out maps/mine
+    drill-sim sweep case3_theta_w0 --out maps/case3 --scheduler tcp://HOST:8786
+    drill-sim sweep --plot maps/case3                          # redraw, no computing
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..progress import ProgressBar
+from .axes import SpecError, parse_axis_option
+from .spec import SweepSpec, load_spec, preset_specs, read_spec_file
+
+LOOPBACK = re.compile(r"^((127\.0\.0\.1|localhost):)?\d{1,5}$")
+
+
+def add_sweep_parser(sub: Any) -> None:
+    p = sub.add_parser(
+        "sweep", help="stability maps: run a grid of points on Dask, table and regime maps",
+        description="Run the model over a grid of parameter values (a spec of config/sweeps/ "
+        "or your own, and/or --axis), judge every point as 'drill-sim run' does (settling, "
+        "metrics, regime), write one Parquet table (DIR/points.parquet, resumable) and draw "
+        "regime maps and bifurcation diagrams (DIR/maps/). Runs on an embedded Dask "
+        "LocalCluster (one worker per core, 127.0.0.1 only) or an existing cluster.")
+    p.add_argument("spec", nargs="?", help="a sweep preset name (see --list) or spec YAML")
+    p.add_argument("--out", type=Path, help="results folder (a rerun resumes it)")
+    p.add_argument("--axis", action="append", default=[], metavar="NAME=VALUES",
+                   help="an axis: theta=4:14:41 (from:to:points), mu_r=0.01:0.6:8:log, "
+                   "w0=30e3,45e3,60e3 or controller=none,soft_torque (repeatable; replaces "
+                   "the spec's axis of that name)")
+    p.add_argument("--base", help="the preset (or scenario YAML) every point starts from")
+    p.add_argument("--set", dest="assignments", action="append", default=[],
+                   metavar="KEY=VALUE", help="a parameter for every point (repeatable)")
+    p.add_argument("--duration", help="simulated seconds per point")
+    p.add_argument("--start", choices=("steady", "rest"), help="initial state of each point")
+    p.add_argument("--settling", metavar="auto|SECONDS",
+                   help="start-up excluded from the metrics: detected (auto) or seconds")
+    p.add_argument("--sample-rate", help="samples per simulated second judged (default 1000)")
+    p.add_argument("--lyapunov", metavar="auto|SECONDS",
+                   help="chaos test per point: 0 none (default), auto as 'drill-sim run', or "
+                   "twin-run seconds")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="an existing Dask scheduler, e.g. tcp://HOST:8786 (default: an "
+                   "embedded LocalCluster)")
+    p.add_argument("--connect-timeout", type=float, default=10.0, metavar="SECONDS",
+                   help="how long to try to reach --scheduler (default 10)")
+    p.add_argument("--workers", type=int, help="embedded cluster: worker processes "
+                   "(default one per core)")
+    p.add_argument("--batch", type=int, help="points per task (default: up to 16, at least 4 "
+                   "tasks per worker)")
+    p.add_argument("--dashboard", nargs="?", const="127.0.0.1:8787", metavar="PORT",
+                   help="embedded cluster: serve the Dask dashboard on 127.0.0.1 (needs bokeh)")
+    p.add_argument("--plot", type=Path, metavar="DIR",
+                   help="only redraw the maps of the sweep folder DIR from its table")
+    p.add_argument("--metric", help="colour of the maps (default: the spec's, ssi)")
+    p.add_argument("--no-plot", action="store_true", help="do not draw maps at the end")
+    p.add_argument("--list", action="store_true", help="list the sweep presets")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+class PointsProgress(ProgressBar):
+    """Points done (of this run and before), points per second, ETA."""
+
+    def __init__(self, total: int, before: int, enabled: bool) -> None:
+        super().__init__(total, enabled, delay=1.0, unit="points")
+        self.before = before
+
+    def text(self, done: float, total: float, elapsed: float) -> str:
+        now = done - self.before
+        rate = now / elapsed if elapsed > 0 else 0.0
+        eta = (total - done) / rate if rate > 0 else float("inf")
+        resumed = f" ({self.before} from before)" if self.before else ""
+        return (f"{self._bar(done / total if total else 1.0)} {int(done)}/{int(total)} "
+                f"points{resumed}, {rate:.2f} points/s, elapsed {elapsed:.0f} s, "
+                f"eta {eta:.0f} s")
+
+
+def command_sweep(args: argparse.Namespace) -> int:
+    from .execute import SweepError
+    try:
+        return _command(args)
+    except SweepError as exc:
+        print(f"drill-sim: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("drill-sim sweep: interrupted before any point was computed", file=sys.stderr)
+        return 130
+
+
+def _command(args: argparse.Namespace) -> int:
+    if args.list:
+        return list_presets()
+    if args.plot is not None:
+        return redraw(args.plot, args.metric)
+    spec = spec_from_args(args)
+    if args.out is None:
+        raise SpecError("--out DIR is needed: the folder of the results table and maps")
+    check_execution(args)
+    from .execute import connect, run_sweep
+    from .store import SweepStore
+    print("\n".join(spec.describe()))
+    store = SweepStore.open(args.out, spec)
+    before = len(store.finished() & {p.index for p in spec.points})
+    if before == len(spec.points):
+        print(f"all {before} points are already in {args.out}")
+        store.compact()
+        return finish(args, spec, None)
+    where = f"the Dask cluster at {args.scheduler}" if args.scheduler else \
+        f"an embedded Dask cluster of {args.workers or os.cpu_count()} worker processes"
+    print(f"{len(spec.points) - before} points to compute on {where}"
+          + (f" ({before} already in {args.out})" if before else ""), flush=True)
+    with connect(args.scheduler, args.workers, _dashboard(args.dashboard),
+                 args.connect_timeout) as client:
+        cores = sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values())
+        bar = PointsProgress(len(spec.points), before, not args.quiet)
+        outcome = run_sweep(spec, store, client, args.batch,
+                            lambda done, old, total: bar.update(old + done))
+        bar.close()
+    rate = outcome.done / outcome.wall if outcome.wall > 0 else 0.0
+    print(f"{outcome.done} points in {outcome.wall:.1f} s wall: {rate:.2f} points/s, "
+          f"{rate / max(cores, 1):.3f} points/s per core ({cores} cores)")
+    return finish(args, spec, outcome)
+
+
+def finish(args: argparse.Namespace, spec: SweepSpec, outcome: Any) -> int:
+    """Report what is in the folder, draw the maps, pick the exit status."""
+    from .store import RESULTS
+    table = args.out / RESULTS
+    if outcome is not None and outcome.failed:
+        for indices, reason in outcome.failed:
+            print(f"points {indices} failed: {reason}", file=sys.stderr)
+    if outcome is not None and outcome.interrupted:
+        print(f"interrupted: {outcome.before + outcome.done} of {outcome.total} points kept in "
+              f"{table}; run the same command again to compute the rest", file=sys.stderr)
+        return 130
+    print(f"table: {table}")
+    if not args.no_plot:
+        from .maps import plot_sweep
+        for path in plot_sweep(args.out, args.metric):
+            print(f"plot: {path}")
+    if outcome is not None and not outcome.complete:
+        print(f"{outcome.total - outcome.before - outcome.done} points missing; run the same "
+              "command again to retry them", file=sys.stderr)
+        return 1
+    return 0
+
+
+def spec_from_args(args: argparse.Namespace) -> SweepSpec:
+    """The spec file (if any) with the command line's options, checked."""
+    axes = tuple(parse_axis_option(text) for text in args.axis)
+    options = {"base": args.base, "duration": args.duration, "start": args.start,
+               "settling": args.settling, "sample_rate": args.sample_rate,
+               "lyapunov": args.lyapunov, "metric": args.metric}
+    if args.assignments:
+        options["set"] = args.assignments
+    return load_spec(args.spec, options, axes)
+
+
+def check_execution(args: argparse.Namespace) -> None:
+    """Execution options, before any cluster is started."""
+    from .execute import check_address
+    if args.workers is not None and args.workers < 1:
+        raise SpecError(f"--workers must be at least 1, got {args.workers}")
+    if args.batch is not None and args.batch < 1:
+        raise SpecError(f"--batch must be at least 1 point, got {args.batch}")
+    if not (args.connect_timeout > 0 and args.connect_timeout < float("inf")):
+        raise SpecError(f"--connect-timeout must be a positive number of seconds, got "
+                        f"{args.connect_timeout}")
+    if args.scheduler is not None:
+        check_address(args.scheduler)
+        if args.workers is not None or args.dashboard is not None:
+            raise SpecError("--workers and --dashboard are for the embedded cluster; an "
+                            "existing one (--scheduler) has its own")
+    if args.dashboard is not None and not LOOPBACK.match(args.dashboard):
+        raise SpecError(f"--dashboard {args.dashboard!r}: the dashboard serves on 127.0.0.1 "
+                        "only; give a port (e.g. 8787)")
+
+
+def _dashboard(value: str | None) -> str | None:
+    if value is None:
+        return None
+    return value if ":" in value else f"127.0.0.1:{value}"
+
+
+def redraw(folder: Path, metric: str | None) -> int:
+    from .maps import plot_sweep
+    if not (folder / "sweep.json").is_file():
+        raise SpecError(f"--plot {folder}: not a sweep folder (no sweep.json)")
+    for path in plot_sweep(folder, metric):
+        print(f"plot: {path}")
+    return 0
+
+
+def list_presets() -> int:
+    for name, path in preset_specs().items():
+        try:
+            doc = read_spec_file(path)
+            spec = load_spec(str(path))
+            size = " x ".join(str(len(a.values)) for a in spec.axes)
+            print(f"{name:<18} {size:>9} points of {spec.duration:>4.0f} s  "
+                  f"{doc.get('title', '')}")
+        except SpecError as exc:
+            print(f"{name:<18} (cannot be used: {exc})")
+    return 0
+

@@ -1,0 +1,242 @@
+"""Running a sweep on Dask distributed: one task per batch of points, results written as each
+batch finishes.
+
+    with connect(scheduler=None, workers=2) as client:     # an embedded LocalCluster
+        outcome = run_sweep(spec, store, client)
+
+The embedded cluster has one worker process per core with one thread each and listens on
+127.0.0.1 only; its HTTP endpoints (dashboard, metrics, status pages) serve nothing unless the
+dashboard is asked for (then on loopback too). `scheduler=
+"tcp://HOST:8786"` uses an existing cluster instead (dask scheduler / dask worker processes,
+dask-jobqueue, dask-kubernetes); its workers need the same drill_sim_ros installed, which is
+checked before anything is sent. Dask itself reschedules the tasks of a worker that dies (up
+to distributed.scheduler.allowed-failures times); each batch's rows arrive once, from the
+future of its task, so nothing is lost or counted twice.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib.util
+import logging
+import math
+import os
+import re
+import signal
+import threading
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from typing import Any
+
+from .axes import SpecError
+from .batch import BatchJob, PointJob, run_batch
+from .spec import Point, SweepSpec
+from .store import SweepStore
+from .version import code_version
+
+DEFAULT_CONNECT_TIMEOUT = 10.0      # s to reach an existing scheduler
+MAX_BATCH = 16                      # points per task at most, by default
+TASKS_PER_WORKER = 4                # at least, by default (balances the end of a sweep)
+ADDRESS = re.compile(r"^(tcp|tls|ws|wss|ucx)://[^\s/:]+(:\d{1,5})?/?$")
+_KERNEL_LOCK = threading.Lock()
+
+
+class SweepError(RuntimeError):
+    """The sweep cannot go on (cluster unreachable, workers mismatched); the message says
+    what to do."""
+
+
+def default_batch(points: int, workers: int) -> int:
+    """Points per task: at most MAX_BATCH, and at least TASKS_PER_WORKER tasks per worker."""
+    return max(1, min(MAX_BATCH, math.ceil(points / (TASKS_PER_WORKER * max(workers, 1)))))
+
+
+def make_jobs(spec: SweepSpec, points: list[Point], batch: int, first: int = 0
+              ) -> list[BatchJob]:
+    """Batches of at most `batch` points sharing dt (one ensemble each); points with and
+    without a controller are batched apart (a controlled batch steps a control period at a
+    time)."""
+    groups: dict[tuple[float, bool], list[Point]] = {}
+    for p in points:
+        groups.setdefault((p.params.dt, p.controller != "none"), []).append(p)
+    jobs = []
+    for members in groups.values():
+        steps, decimation = spec.sampling(members[0].params)
+        for i in range(0, len(members), batch):
+            chunk = tuple(PointJob(p.index, p.params, p.controller)
+                          for p in members[i:i + batch])
+            jobs.append(BatchJob(first + len(jobs), chunk, steps, decimation, spec.settling,
+                                 spec.lyapunov, spec.control_rate, spec.duration))
+    return jobs
+
+
+def run_job_on_worker(job: BatchJob) -> list[dict[str, Any]]:
+    """The task: one batch, with the kernel's threads set to the worker's (one thread per
+    worker process: one core each) and one batch at a time per process (numba's threading
+    layers are not all safe for concurrent parallel calls)."""
+    import numba
+    threads = 1
+    try:
+        from distributed import get_worker
+        threads = get_worker().state.nthreads
+    except (ImportError, ValueError, AttributeError):
+        pass
+    with _KERNEL_LOCK:
+        numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+        return run_batch(job)
+
+
+def check_address(address: str) -> str:
+    if not ADDRESS.match(address):
+        raise SpecError(f"--scheduler {address!r}: expected a Dask scheduler address such as "
+                        "tcp://HOST:8786")
+    return address
+
+
+@contextlib.contextmanager
+def connect(scheduler: str | None = None, workers: int | None = None,
+            dashboard: str | None = None, timeout: float = DEFAULT_CONNECT_TIMEOUT
+            ) -> Iterator[Any]:
+    """A Dask client: of the existing cluster at `scheduler`, or of an embedded LocalCluster
+    with `workers` single-threaded worker processes (default one per core), closed on exit."""
+    try:
+        import dask
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise SweepError("drill-sim sweep needs Dask distributed: pip install "
+                         "'dask[distributed]' pyarrow") from None
+    if scheduler is not None:
+        client = _client_of(Client, check_address(scheduler), timeout)
+        try:
+            check_workers(client)
+            yield client
+        finally:
+            client.close()
+        return
+    if dashboard is not None and importlib.util.find_spec("bokeh") is None:
+        raise SweepError("the Dask dashboard needs bokeh: pip install bokeh (or leave "
+                         "--dashboard out)")
+    quiet_http = {} if dashboard else {"distributed.scheduler.http.routes": [],
+                                       "distributed.worker.http.routes": []}
+    with dask.config.set(quiet_http), _workers_ignore_sigint():
+        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
+                               processes=True, host="127.0.0.1", dashboard_address=dashboard,
+                               silence_logs=logging.ERROR)
+    try:
+        with Client(cluster) as client:
+            yield client
+    finally:
+        cluster.close()
+
+
+def _client_of(client_class: Callable[..., Any], address: str, timeout: float) -> Any:
+    try:
+        return client_class(address, timeout=timeout)
+    except (OSError, TimeoutError) as exc:
+        raise SweepError(f"cannot reach the Dask scheduler at {address} within {timeout:g} s "
+                         f"({' '.join(str(exc).split()) or type(exc).__name__}); is `dask "
+                         "scheduler` running there, and the port open?") from None
+
+
+@contextlib.contextmanager
+def _workers_ignore_sigint() -> Iterator[None]:
+    """Worker processes started meanwhile ignore SIGINT (a Python child keeps an ignored
+    SIGINT), so Ctrl-C reaches only this process, which then stops them in order."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def check_workers(client: Any) -> None:
+    """SweepError unless the cluster has workers running the same drill_sim_ros."""
+    try:
+        versions = client.run(code_version)
+    except Exception as exc:           # a worker without the package cannot unpickle it
+        raise SweepError(f"the cluster's workers cannot run drill_sim_ros ({exc}); install "
+                         "the same version on every worker") from None
+    if not versions:
+        raise SweepError("the Dask cluster has no workers; start some with `dask worker "
+                         "SCHEDULER_ADDRESS --nworkers N --nthreads 1`")
+    mine = code_version()
+    other = {w: v for w, v in versions.items() if v != mine}
+    if other:
+        worker, version = next(iter(other.items()))
+        raise SweepError(f"worker {worker} runs {version}, this client {mine}: install the "
+                         "same drill_sim_ros on every worker")
+
+
+@dataclass
+class SweepOutcome:
+    """What a run of the sweep did."""
+
+    total: int
+    before: int                       # points finished by earlier runs
+    done: int = 0                     # points finished by this run
+    failed: list[tuple[list[int], str]] = field(default_factory=list)
+    interrupted: bool = False
+    wall: float = 0.0
+
+    @property
+    def complete(self) -> bool:
+        return self.before + self.done == self.total
+
+
+ProgressCallback = Callable[[int, int, int], None]      # (done now, before, total)
+
+
+def run_sweep(spec: SweepSpec, store: SweepStore, client: Any, batch: int | None = None,
+              progress: ProgressCallback | None = None,
+              on_batch: Callable[[BatchJob], None] | None = None) -> SweepOutcome:
+    """Compute the points of `spec` that `store` lacks, one task per batch, writing each
+    batch as it finishes. Ctrl-C cancels what is left and keeps what is written."""
+    from distributed import as_completed
+    finished = store.finished()
+    todo = [p for p in spec.points if p.index not in finished]
+    outcome = SweepOutcome(len(spec.points), len(spec.points) - len(todo))
+    workers = max(1, len(client.scheduler_info().get("workers", {})))
+    jobs = make_jobs(spec, todo, batch or default_batch(len(todo), workers))
+    by_index = {p.index: p for p in spec.points}
+    version = code_version()
+    start = time.perf_counter()
+    futures = {client.submit(run_job_on_worker, job, pure=False,
+                             key=f"sweep-{spec.fingerprint()}-{job.number}-{os.urandom(4).hex()}"
+                             ): job for job in jobs}
+    try:
+        for future in as_completed(futures):
+            job = futures[future]
+            try:
+                rows = future.result()
+            except Exception as exc:              # the task failed (or its workers died)
+                outcome.failed.append(([p.index for p in job.points], _reason(exc)))
+                continue
+            _check_rows(rows, version)
+            store.write_batch(rows, by_index, version)
+            outcome.done += len(rows)
+            if on_batch is not None:
+                on_batch(job)
+            if progress is not None:
+                progress(outcome.done, outcome.before, outcome.total)
+    except KeyboardInterrupt:
+        outcome.interrupted = True
+        client.cancel(list(futures))
+    outcome.wall = time.perf_counter() - start
+    store.compact()
+    return outcome
+
+
+def _check_rows(rows: list[dict[str, Any]], version: str) -> None:
+    other = {r["code_version"] for r in rows} - {version}
+    if other:
+        raise SweepError(f"a worker ran {other.pop()}, this client {version}: install the "
+                         "same drill_sim_ros on every worker")
+
+
+def _reason(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__

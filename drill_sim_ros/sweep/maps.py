@@ -1,0 +1,312 @@
+"""Plots of a sweep folder, drawn from its table alone (`drill-sim sweep --plot DIR`):
+
+- a regime map per pair of axes with more than one value: each point a cell coloured by a
+  metric (SSI by default), black lines where the regime changes between neighbouring cells,
+  each region numbered (the legend names the regimes), kernel failures hatched, points not
+  computed left white, and the paper's figure points marked and labelled. With more axes, one
+  panel per combination of the others' values;
+- for a sweep with one such axis, a bifurcation diagram: the bit-speed maximum of every
+  oscillation cycle after settling against the axis, coloured by regime, and the metric below.
+
+Range axes are drawn to scale (log axes on a log scale); list axes as equal cells.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.collections import LineCollection
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from ..model.params import FIELD_SPECS
+from .marks import FigureMark, figure_marks
+from .store import read_document, read_table
+
+DPI = 100
+MAX_PANELS = 12
+REGIME_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple",
+                 "tab:brown", "tab:pink", "tab:gray", "tab:olive", "tab:cyan")
+
+
+@dataclass(frozen=True)
+class GridAxis:
+    """An axis as drawn: its values, where their cells start and end, and the scale."""
+
+    name: str
+    values: list[Any]
+    scale: str                        # 'linear', 'log' or 'list'
+
+    @property
+    def positions(self) -> np.ndarray:
+        return np.arange(len(self.values), dtype=float) if self.scale == "list" else \
+            np.asarray(self.values, dtype=float)
+
+    @property
+    def edges(self) -> np.ndarray:
+        x = self.positions
+        if self.scale == "log":
+            lx = np.log(x)
+            return np.exp(_mid_edges(lx))
+        return _mid_edges(x)
+
+    def where(self, value: Any) -> float | None:
+        """Drawing position of a value (None if a list axis lacks it)."""
+        if self.scale != "list":
+            return float(value)
+        for i, v in enumerate(self.values):
+            if v == value or (isinstance(v, float) and isinstance(value, (int, float))
+                              and math.isclose(v, value, rel_tol=1e-9)):
+                return float(i)
+        return None
+
+    @property
+    def label(self) -> str:
+        spec = FIELD_SPECS.get(self.name)
+        unit = spec.unit if spec is not None and spec.unit not in ("", "1") else ""
+        return f"{self.name} ({unit})" if unit else self.name
+
+
+def _mid_edges(x: np.ndarray) -> np.ndarray:
+    if x.size == 1:
+        return np.array([x[0] - 0.5, x[0] + 0.5])
+    mids = (x[1:] + x[:-1]) / 2
+    return np.concatenate(([2 * x[0] - mids[0]], mids, [2 * x[-1] - mids[-1]]))
+
+
+@dataclass
+class SweepTable:
+    """A sweep folder's table as columns, with its axes and regime numbering."""
+
+    document: dict[str, Any]
+    columns: dict[str, list[Any]]
+    axes: list[GridAxis]
+    regimes: list[str]
+
+    @classmethod
+    def read(cls, folder: Path) -> SweepTable:
+        doc = read_document(folder)
+        table = read_table(folder)
+        if table.num_rows == 0:
+            raise ValueError(f"{folder}: no finished points to plot yet")
+        columns = table.to_pydict()
+        scales = doc.get("scales", {})
+        axes = [GridAxis(n, list(v), scales.get(n, "list")) for n, v in doc["axes"].items()]
+        counts: dict[str, int] = {}
+        for r in columns["regime"]:
+            counts[r] = counts.get(r, 0) + 1
+        return cls(doc, columns, axes, sorted(counts, key=lambda r: -counts[r]))
+
+    def rows(self) -> list[dict[str, Any]]:
+        names = list(self.columns)
+        return [dict(zip(names, values)) for values in zip(*self.columns.values())]
+
+    def marks(self) -> list[FigureMark]:
+        params = self.document.get("identity", {}).get("params")
+        if params is None:
+            return []
+        return figure_marks(params, {a.name: a.values for a in self.axes})
+
+
+def plot_sweep(folder: Path, metric: str | None = None) -> list[Path]:
+    """Every plot of the sweep folder, written to DIR/maps/; returns their paths."""
+    folder = Path(folder)
+    data = SweepTable.read(folder)
+    metric = metric or data.document.get("metric", "ssi")
+    if metric not in data.columns:
+        known = sorted(k for k, v in data.columns.items() if _numeric(v))
+        raise ValueError(f"unknown metric {metric!r}; the table has {', '.join(known)}")
+    out = folder / "maps"
+    out.mkdir(exist_ok=True)
+    varied = [a for a in data.axes if len(a.values) > 1]
+    paths = []
+    for a, b in itertools.combinations(varied, 2):
+        if a.scale == "list" and a.values and isinstance(a.values[0], str):
+            a, b = b, a                      # a text axis (controller) up the side
+        paths.append(draw_map(data, a, b, metric, out / f"map_{a.name}_{b.name}.png"))
+    if len(varied) == 1:
+        paths.append(draw_bifurcation(data, varied[0], metric,
+                                      out / f"bifurcation_{varied[0].name}.png"))
+    return paths
+
+
+def _numeric(values: list[Any]) -> bool:
+    return any(isinstance(v, float) for v in values)
+
+
+def _panels(data: SweepTable, shown: tuple[GridAxis, ...]) -> list[dict[str, Any]]:
+    """One dict of fixed values per combination of the axes not shown."""
+    others = [a for a in data.axes if a not in shown and len(a.values) > 1]
+    combos = itertools.product(*(a.values for a in others))
+    return [dict(zip((a.name for a in others), c)) for c in itertools.islice(combos, MAX_PANELS)]
+
+
+def _fixed_title(fixed: dict[str, Any]) -> str:
+    return ", ".join(f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}"
+                     for k, v in fixed.items())
+
+
+def draw_map(data: SweepTable, a: GridAxis, b: GridAxis, metric: str, path: Path) -> Path:
+    panels = _panels(data, (a, b))
+    cols = min(len(panels), 2)
+    rows_n = math.ceil(len(panels) / cols)
+    fig = Figure(figsize=(6.4 * cols, 4.6 * rows_n + 1.2), layout="constrained")
+    axs = np.atleast_1d(fig.subplots(rows_n, cols, squeeze=False).ravel())
+    values = [v for v in data.columns[metric] if v is not None and math.isfinite(v)]
+    vmin = 0.0 if metric == "ssi" or (values and min(values) >= 0) else min(values, default=0)
+    vmax = max(values, default=1.0) or 1.0
+    mesh = None
+    for ax, fixed in zip(axs, panels):
+        mesh = _map_panel(ax, data, a, b, metric, fixed, (vmin, vmax))
+        ax.set_title(_fixed_title(fixed), fontsize=10, loc="left")
+    for ax in axs[len(panels):]:
+        ax.set_visible(False)
+    if mesh is not None:
+        fig.colorbar(mesh, ax=list(axs[:len(panels)]), label=metric, shrink=0.9)
+    _regime_legend(fig, data)
+    fig.suptitle(data.document.get("title") or data.document.get("name", "sweep"))
+    fig.savefig(path, dpi=DPI)
+    return path
+
+
+def _map_panel(ax: Axes, data: SweepTable, a: GridAxis, b: GridAxis, metric: str,
+               fixed: dict[str, Any], limits: tuple[float, float]) -> Any:
+    grid = np.full((len(b.values), len(a.values)), np.nan)
+    ids = np.full(grid.shape, -1)
+    failed = np.zeros(grid.shape, dtype=bool)
+    for row in data.rows():
+        if any(row.get(k) != v for k, v in fixed.items()):
+            continue
+        i, j = a.values.index(row[a.name]), b.values.index(row[b.name])
+        value = row.get(metric)
+        grid[j, i] = np.nan if value is None else value
+        ids[j, i] = data.regimes.index(row["regime"])
+        failed[j, i] = row["status"] != 0
+    xe, ye = a.edges, b.edges
+    mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(grid), cmap="viridis",
+                         vmin=limits[0], vmax=limits[1])
+    for j, i in zip(*np.nonzero(failed)):
+        ax.fill_between(xe[i:i + 2], ye[j], ye[j + 1], facecolor="none", hatch="xx",
+                        edgecolor="0.4", linewidth=0)
+    ax.add_collection(LineCollection(_boundaries(ids, xe, ye), colors="black", linewidths=1.6))
+    _number_regions(ax, ids, a.positions, b.positions)
+    _draw_marks(ax, data, a, b, fixed)
+    for axis, set_scale, set_ticks, set_labels in ((a, ax.set_xscale, ax.set_xticks,
+                                                    ax.set_xticklabels),
+                                                   (b, ax.set_yscale, ax.set_yticks,
+                                                    ax.set_yticklabels)):
+        if axis.scale == "log":
+            set_scale("log")
+        if axis.scale == "list":
+            set_ticks(axis.positions)
+            set_labels([f"{v:g}" if isinstance(v, float) else str(v) for v in axis.values])
+    ax.set_xlim(xe[0], xe[-1])
+    ax.set_ylim(ye[0], ye[-1])
+    ax.set_xlabel(a.label)
+    ax.set_ylabel(b.label)
+    return mesh
+
+
+def _boundaries(ids: np.ndarray, xe: np.ndarray, ye: np.ndarray) -> list:
+    """Cell edges between neighbouring computed cells of different regimes."""
+    segments = []
+    ny, nx = ids.shape
+    for j in range(ny):
+        for i in range(nx):
+            if i + 1 < nx and ids[j, i] != ids[j, i + 1] and min(ids[j, i], ids[j, i + 1]) >= 0:
+                segments.append([(xe[i + 1], ye[j]), (xe[i + 1], ye[j + 1])])
+            if j + 1 < ny and ids[j, i] != ids[j + 1, i] and min(ids[j, i], ids[j + 1, i]) >= 0:
+                segments.append([(xe[i], ye[j + 1]), (xe[i + 1], ye[j + 1])])
+    return segments
+
+
+def _number_regions(ax: Axes, ids: np.ndarray, x: np.ndarray, y: np.ndarray) -> None:
+    """The regime number at the middle cell of every connected region of one regime."""
+    seen = np.zeros(ids.shape, dtype=bool)
+    for start in zip(*np.nonzero(ids >= 0)):
+        if seen[start]:
+            continue
+        cells, stack = [], [start]
+        seen[start] = True
+        while stack:
+            j, i = stack.pop()
+            cells.append((j, i))
+            for nj, ni in ((j + 1, i), (j - 1, i), (j, i + 1), (j, i - 1)):
+                if 0 <= nj < ids.shape[0] and 0 <= ni < ids.shape[1] and not seen[nj, ni] \
+                        and ids[nj, ni] == ids[start]:
+                    seen[nj, ni] = True
+                    stack.append((nj, ni))
+        cj, ci = np.mean(cells, axis=0)
+        j, i = min(cells, key=lambda c: (c[0] - cj) ** 2 + (c[1] - ci) ** 2)
+        ax.text(x[i], y[j], str(ids[start] + 1), ha="center", va="center", fontsize=8,
+                bbox=dict(boxstyle="circle,pad=0.2", fc="white", ec="black", lw=0.6))
+
+
+def _draw_marks(ax: Axes, data: SweepTable, a: GridAxis, b: GridAxis,
+                fixed: dict[str, Any]) -> None:
+    for mark in data.marks():
+        if any(not _close(mark.values.get(k), v) for k, v in fixed.items()):
+            continue
+        x, y = a.where(mark.values.get(a.name)), b.where(mark.values.get(b.name))
+        if x is None or y is None:
+            continue
+        ax.plot([x], [y], marker="*", ms=13, mfc="white", mec="black", mew=1.0, zorder=5)
+        ax.annotate(mark.label, (x, y), xytext=(6, 6), textcoords="offset points",
+                    fontsize=8, fontweight="bold", color="black",
+                    bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
+
+
+def _close(a: Any, b: Any) -> bool:
+    if isinstance(a, float) and isinstance(b, float):
+        return math.isclose(a, b, rel_tol=1e-9)
+    return a == b
+
+
+def _regime_legend(fig: Figure, data: SweepTable) -> None:
+    handles = [Line2D([], [], ls="", marker=f"${i + 1}$", ms=8, color="black",
+                      label=f"{i + 1}: {r}") for i, r in enumerate(data.regimes)]
+    handles.append(Line2D([], [], ls="", marker="*", ms=11, mfc="white", mec="black",
+                          label="the paper's figure point"))
+    fig.legend(handles=handles, loc="outside lower center", ncols=min(3, len(handles)),
+               fontsize=8, frameon=False)
+
+
+def draw_bifurcation(data: SweepTable, a: GridAxis, metric: str, path: Path) -> Path:
+    """Cycle maxima of the bit speed after settling against axis `a`, and `metric`."""
+    fig = Figure(figsize=(8.0, 7.0), layout="constrained")
+    top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=(3, 1.3))
+    rows = sorted(data.rows(), key=lambda r: r[a.name])
+    for k, regime in enumerate(data.regimes):
+        xs, ys = [], []
+        for r in rows:
+            if r["regime"] == regime:
+                values = r.get("section_values") or []
+                xs += [a.where(r[a.name])] * len(values)
+                ys += list(values)
+        top.plot(xs, ys, ls="", marker=".", ms=2.5, color=REGIME_COLORS[k % 10],
+                 label=f"{k + 1}: {regime}")
+    for mark in data.marks():
+        x = a.where(mark.values.get(a.name))
+        if x is not None:
+            top.axvline(x, color="0.3", lw=0.8, ls=":")
+            top.annotate(mark.label, (x, 1.0), xycoords=("data", "axes fraction"),
+                         xytext=(2, -12), textcoords="offset points", fontsize=8,
+                         rotation=90, va="top")
+    top.set_ylabel("bit speed, cycle maxima after settling (rad/s)")
+    top.legend(fontsize=8, markerscale=4, loc="upper left")
+    x = [a.where(r[a.name]) for r in rows]
+    y = [np.nan if r.get(metric) is None else r[metric] for r in rows]
+    bottom.plot(x, y, marker="o", ms=3, lw=1, color="black")
+    bottom.set_ylabel(metric)
+    bottom.set_xlabel(a.label)
+    if a.scale == "log":
+        bottom.set_xscale("log")
+    fig.suptitle(data.document.get("title") or data.document.get("name", "sweep"))
+    fig.savefig(path, dpi=DPI)
+    return path

@@ -1,0 +1,87 @@
+"""The regime of one settled motion, in the words of the paper: stick-slip, bit bounce, forward
+or backward whirl, local or global.
+
+    label = regime_of(motion.metrics, lateral=True)
+    label.torsion     # 'no stick-slip', 'stick-slip', 'bit bounce', 'stick-slip + bit bounce'
+    label.whirl       # 'no whirl', 'backward whirl (global)', 'forward whirl (local)', ...
+    label.text        # 'stick-slip; backward whirl (global)'
+
+The rules read the metrics of analysis.motion over the settled motion (after the settling
+time; metrics.drilling_summary), nothing else:
+- stick-slip: the bit sticks (mode 5) at least STICK_MIN of the time; bit bounce: the bit
+  leaves the rock (mode 4) at least BOUNCE_MIN of the time;
+- global whirl: the pipe centre goes round the hole: it visits all four quadrants of the
+  section (each at least QUADRANT_MIN of the time) and revolves at least WHIRL_RATE_MIN rev/s
+  on average (net revolutions over the settled time); local whirl: it sweeps three quadrants
+  (the paper's Fig. 12b, "reaching quadrants II and IV") without going round; otherwise (it
+  rests or rocks against the wall in one place, or collides at random without revolving) no
+  whirl;
+- direction: backward when more than half of the whirl speed (|psi_dot| weighted) is against
+  the pipe's rotation, forward when less than half, alternating within ALTERNATING of a half
+  (Fig. 13b).
+The presets' claims fix the thresholds: Fig. 12a/12b/14b/14c (quadrant III or III-IV, no net
+revolution) give no whirl, Fig. 14a (random collisions, 0.02 rev/s) no whirl, Figs. 12c, 12d,
+14d (every quadrant, mostly backward) global backward whirl.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+STICK_MIN = 1e-3          # share of the settled time in mode 5
+BOUNCE_MIN = 1e-3         # share in mode 4
+QUADRANT_MIN = 0.03       # share of the time a quadrant counts as visited
+WHIRL_RATE_MIN = 0.05     # rev/s of net revolution for a global whirl
+ALTERNATING = 0.1         # backward speed share within 0.5 +/- this: alternating
+QUADRANTS = ("I", "II", "III", "IV")
+NOT_JUDGED = "not judged"
+
+
+@dataclass(frozen=True)
+class Regime:
+    """The torsional-axial and the lateral part of a regime label ('' without lateral
+    motion)."""
+
+    torsion: str
+    whirl: str
+
+    @property
+    def text(self) -> str:
+        return f"{self.torsion}; {self.whirl}" if self.whirl else self.torsion
+
+
+def torsion_label(m: dict[str, float]) -> str:
+    stick = m["stick_fraction"] >= STICK_MIN
+    bounce = m["bounce_fraction"] >= BOUNCE_MIN
+    if stick and bounce:
+        return "stick-slip + bit bounce"
+    if bounce:
+        return "bit bounce"
+    return "stick-slip" if stick else "no stick-slip"
+
+
+def whirl_label(m: dict[str, float], span: float) -> str:
+    """The lateral label from the quadrant shares and whirl metrics over `span` seconds."""
+    visited = sum(m[f"quadrant_{q}"] >= QUADRANT_MIN for q in QUADRANTS)
+    rate = abs(m["whirl_net_revolutions"]) / span if span > 0 else 0.0
+    if visited == 4 and rate >= WHIRL_RATE_MIN:
+        extent = "global"
+    elif visited == 3:
+        extent = "local"
+    else:
+        return "no whirl"
+    return f"{whirl_direction(m['whirl_backward_speed_share'])} whirl ({extent})"
+
+
+def whirl_direction(backward_speed_share: float) -> str:
+    if abs(backward_speed_share - 0.5) <= ALTERNATING:
+        return "alternating"
+    return "backward" if backward_speed_share > 0.5 else "forward"
+
+
+def regime_of(m: dict[str, float], lateral: bool, span: float) -> Regime:
+    """The regime of a settled motion with metrics `m` (analysis.motion) over `span` s."""
+    if any(not math.isfinite(m[k]) for k in ("stick_fraction", "bounce_fraction")):
+        return Regime(NOT_JUDGED, "")
+    return Regime(torsion_label(m), whirl_label(m, span) if lateral else "")
