@@ -16,12 +16,14 @@ setup(
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", sorted(glob("config/*.yaml"))),
+        (f"share/{PACKAGE}/config/sweeps", sorted(glob("config/sweeps/*.yaml"))),
         (f"share/{PACKAGE}/msg_docs", sorted(glob("msg_docs/*.md"))),
     ],
     python_requires=">=3.10",
     # rclpy and the message packages come from the ROS distro (or requirements.txt in a venv).
     install_requires=["setuptools", "numpy>=1.24", "numba>=0.59", "PyYAML>=6", "mcap>=1.2",
-                      "mcap-ros2-support>=0.5", "matplotlib>=3.7", "zstandard", "lz4"],
+                      "mcap-ros2-support>=0.5", "matplotlib>=3.7", "zstandard", "lz4",
+                      "dask[distributed]>=2024.1", "pyarrow>=14"],
     zip_safe=True,
     tests_require=["pytest"],
     entry_points={

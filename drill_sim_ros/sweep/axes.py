@@ -3,7 +3,8 @@
     theta=4:14:41            41 values from 4 to 14 rad/s, evenly spaced (ends included)
     mu_r=0.01:0.6:8:log      8 values, evenly spaced on a log scale
     w0=30e3,45e3,60e3        a list (numbers may be written as 5*pi/3)
-    controller=none,soft_torque
+    controller=none,soft_torque   (laws of rig/controllers.py: none, stiff_pi, soft_torque,
+                                   ztorque)
     initial_state=steady,rest
 
 In a spec file the same text, a YAML list, or a mapping {from, to, points, scale}. Every value
@@ -22,7 +23,7 @@ import numpy as np
 
 from ..model.fields import coerce_value, field_error
 from ..model.params import FIELD_SPECS, parse_number
-from .controllers import CONTROLLER_LAWS
+from ..rig.controllers import CONTROLLER_LAWS
 
 CONTROLLER = "controller"          # the axis of top-drive control laws (not a SimParams field)
 SCALES = ("linear", "log")

@@ -18,6 +18,7 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
+import numba
 import numpy as np
 
 from ..analysis.attractor import cycle_maxima
@@ -27,7 +28,8 @@ from ..model import layout as L
 from ..model.ensemble import Ensemble
 from ..model.params import SimParams
 from ..model.simulator import Simulator
-from .controllers import TopDriveController, make_controller
+from ..rig.closed_loop import ControlLoop
+from ..rig.controllers import make_controller
 from .regime import NOT_JUDGED, regime_of
 from .version import code_version
 
@@ -63,20 +65,26 @@ class BatchJob:
 
 
 def run_batch(job: BatchJob) -> list[dict[str, Any]]:
-    """One row per point (see rows_of): metrics, regime, status, wall time."""
+    """One row per point: metrics, regime, status, wall time. The kernel uses at most one of
+    the calling thread's numba threads per point (a thread more only costs its start-up)."""
+    threads = numba.get_num_threads()
+    numba.set_num_threads(max(1, min(threads, len(job.points))))
+    try:
+        return _run(job)
+    finally:
+        numba.set_num_threads(threads)
+
+
+def _run(job: BatchJob) -> list[dict[str, Any]]:
     started = time.perf_counter()
     ens = Ensemble([p.params for p in job.points])
-    laws = [make_controller(p.controller, p.params) if p.controller != "none" else None
-            for p in job.points]
-    for sim, law in zip(ens.members, laws):
-        if law is not None:
-            law.reset()
-            if law.drive_params():
-                sim.set_params(**law.drive_params())
-    series = _advance(ens, laws, job)
+    loops = [ControlLoop(sim, make_controller(p.controller, p.params),
+                         control_period=1.0 / job.control_rate) if p.controller != "none"
+             else None for p, sim in zip(job.points, ens.members)]
+    series = _advance(ens, loops, job)
     kernel_wall = time.perf_counter() - started
-    rows = [_row(job, point, sim, data, law is not None)
-            for point, sim, data, law in zip(job.points, ens.members, series, laws)]
+    rows = [_row(job, point, sim, data, loop is not None)
+            for point, sim, data, loop in zip(job.points, ens.members, series, loops)]
     wall = time.perf_counter() - started
     worker = f"{socket.gethostname()}:{os.getpid()}"
     for row in rows:
@@ -86,29 +94,27 @@ def run_batch(job: BatchJob) -> list[dict[str, Any]]:
     return rows
 
 
-def _advance(ens: Ensemble, laws: list[TopDriveController | None], job: BatchJob
+def _advance(ens: Ensemble, loops: list[ControlLoop | None], job: BatchJob
              ) -> list[np.ndarray]:
-    """Step the ensemble for job.steps, a control period at a time when a member has a
-    controller (each controller then sets its member's speed from the latest sample), and
-    keep every member's samples of KEPT_FIELDS."""
-    dt = ens.dt
-    controlled = any(law is not None for law in laws)
-    period = max(1, int(round(1.0 / (job.control_rate * dt)))) if controlled else \
-        max(1, int(CHUNK_SECONDS / dt))
+    """Step the ensemble for job.steps and keep every member's samples of KEPT_FIELDS. With
+    a controller on a member, a control period at a time: each member's loop (rig/
+    closed_loop.py: its controller and the rig's command gate) sets its speed from its latest
+    sample, then one compiled call advances every member."""
+    controlled = [loop for loop in loops if loop is not None]
+    period = controlled[0].steps if controlled else max(1, int(CHUNK_SECONDS / ens.dt))
     kept = np.zeros((len(ens), job.steps // job.decimation + 1, KEPT.size))
     filled = np.zeros(len(ens), dtype=np.int64)
-    targets = [p.params.theta for p in job.points]
     done = 0
     while done < job.steps and any(s == L.STATUS_OK for s in ens.status):
+        for loop in controlled:
+            if loop.sim.status == L.STATUS_OK:
+                loop.update()
         n = min(period, job.steps - done)
         out = ens.advance(n, job.decimation)
         for i, trace in enumerate(out.traces):
             kept[i, filled[i]:filled[i] + len(trace)] = trace[:, KEPT]
             filled[i] += len(trace)
         done += n
-        for sim, law, target in zip(ens.members, laws, targets):
-            if law is not None and sim.status == L.STATUS_OK:
-                sim.set_inputs(theta=law.command(target, sim.latest(), sim.time))
     return [kept[i, :filled[i]] for i in range(len(ens))]
 
 

@@ -134,8 +134,8 @@ def run_sweep_benchmarks(map_points: int = 1000) -> int:
              "metrics, regime: the work of drill-sim run after its run)"),
             ("  of which Dask and Parquet", f"{100 * (dask - bare - judging) / bare:+.1f} % "
              "(target <= 3 %)"),
-            ("Section 5, 60 s points", f"{OVERHEAD_POINTS / dask / cores * OVERHEAD_SECONDS / 60:.3f}"
-             " points/s per core"),
+            ("Section 5, 60 s points",
+             f"{OVERHEAD_POINTS * OVERHEAD_SECONDS / 60 / dask / cores:.3f} points/s per core"),
         ]
         if map_points > 0:
             wall, done, what = timed_map(client, map_points)

@@ -17,6 +17,7 @@ future of its task, so nothing is lost or counted twice.
 from __future__ import annotations
 
 import contextlib
+import copy
 import importlib.util
 import logging
 import math
@@ -117,12 +118,14 @@ def connect(scheduler: str | None = None, workers: int | None = None,
     if dashboard is not None and importlib.util.find_spec("bokeh") is None:
         raise SweepError("the Dask dashboard needs bokeh: pip install bokeh (or leave "
                          "--dashboard out)")
-    quiet_http = {} if dashboard else {"distributed.scheduler.http.routes": [],
-                                       "distributed.worker.http.routes": []}
-    with dask.config.set(quiet_http), _workers_ignore_sigint():
+    no_pages = {} if dashboard else {"distributed.scheduler.http.routes": []}
+    # a Nanny merges its config into the defaults key by key: give it the whole section
+    worker_pages = {} if dashboard else {"distributed": dask.config.update(
+        copy.deepcopy(dask.config.get("distributed")), {"worker": {"http": {"routes": []}}})}
+    with dask.config.set(no_pages), _workers_ignore_sigint():
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                                processes=True, host="127.0.0.1", dashboard_address=dashboard,
-                               silence_logs=logging.ERROR)
+                               silence_logs=logging.ERROR, config=worker_pages)
     try:
         with Client(cluster) as client:
             yield client

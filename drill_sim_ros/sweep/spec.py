@@ -34,6 +34,7 @@ from typing import Any
 import yaml
 
 from ..model.params import FIELD_SPECS, SimParams, parse_assignment, parse_number
+from ..rig.controllers import make_controller
 from ..scenarios import Scenario, ScenarioError, load_scenario, read_yaml, scenario_dirs
 from .axes import CONTROLLER, Axis, SpecError, axis_from_value
 
@@ -295,8 +296,19 @@ def grid_points(spec: SweepSpec) -> tuple[Point, ...]:
                               for k, v in values.items())
             raise SpecError(f"point {where}: {' '.join(str(exc).split())}") from None
         _check_sampling(spec, params)
-        points.append(Point(index, values, params, str(values.get(CONTROLLER, "none"))))
+        law = str(values.get(CONTROLLER, "none"))
+        if law != "none":
+            _check_controller(law, params, values)
+        points.append(Point(index, values, params, law))
     return tuple(points)
+
+
+def _check_controller(law: str, params: SimParams, values: dict[str, Any]) -> None:
+    try:
+        make_controller(law, params)
+    except ValueError as exc:
+        where = ", ".join(f"{k}={v}" for k, v in values.items())
+        raise SpecError(f"point {where}: controller {law}: {exc}") from None
 
 
 def _check_sampling(spec: SweepSpec, params: SimParams) -> None:
