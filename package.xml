@@ -31,6 +31,11 @@
   <exec_depend>python3-lz4</exec_depend>
   <!-- a pip key; it brings the mcap reader and writer (the mcap package) along -->
   <exec_depend>mcap-ros2-support</exec_depend>
+  <!-- drill-sim sweep: Dask distributed and the Parquet writer (Debian/Ubuntu package names;
+       not rosdep keys yet: pip install 'dask[distributed]' pyarrow) -->
+  <exec_depend>python3-dask</exec_depend>
+  <exec_depend>python3-distributed</exec_depend>
+  <exec_depend>python3-pyarrow</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

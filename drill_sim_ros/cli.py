@@ -294,6 +294,8 @@ def command_bench(args: argparse.Namespace) -> int:
     non_negative("--memory-hours", args.memory_hours, "hours")
     positive("--seconds", args.seconds)
     if args.sweep:
+        if args.sweep_points < 0:
+            raise ValueError(f"--sweep-points must be 0 or more, got {args.sweep_points}")
         from .sweep.bench import run_sweep_benchmarks
         return run_sweep_benchmarks(map_points=args.sweep_points)
     if args.recording:

@@ -147,7 +147,8 @@ def test_out_in_an_unwritable_folder_is_refused(tmp_path, capsys, no_simulation)
         locked.chmod(0o700)
 
 
-@pytest.mark.parametrize("command", ["run", "scenarios", "params", "bench", "analyze"])
+@pytest.mark.parametrize("command", ["run", "scenarios", "params", "bench", "analyze",
+                                     "sweep"])
 def test_every_command_has_help(command):
     out = subprocess.run([sys.executable, "-m", "drill_sim_ros.cli", command, "--help"],
                          capture_output=True, text=True, check=True)

@@ -1,5 +1,5 @@
 """One-way layering: model/ imports only numpy, numba and the standard library (never rclpy);
-analysis/, rig/ and the offline tools import no rclpy either; only ros/ does."""
+analysis/, rig/, sweep/ and the offline tools import no rclpy either; only ros/ does."""
 
 import ast
 import subprocess
@@ -28,7 +28,7 @@ def test_model_imports_only_numpy_numba_and_stdlib():
 
 
 def test_offline_layers_import_no_rclpy():
-    for sub in ("model", "analysis", "rig"):
+    for sub in ("model", "analysis", "rig", "sweep"):
         for path in sorted((PACKAGE / sub).glob("*.py")):
             assert "rclpy" not in imported_roots(path), path
 

@@ -14,7 +14,8 @@ REPO = Path(__file__).resolve().parents[1]
 ROSDEP_KEYS = {"numpy": "python3-numpy", "numba": "python3-numba", "yaml": "python3-yaml",
                "matplotlib": "python3-matplotlib", "mcap": "mcap-ros2-support",
                "mcap_ros2": "mcap-ros2-support", "zstandard": "python3-zstandard",
-               "lz4": "python3-lz4"}
+               "lz4": "python3-lz4", "dask": "python3-dask", "distributed": "python3-distributed",
+               "pyarrow": "python3-pyarrow"}
 
 
 def package_imports() -> set[str]:

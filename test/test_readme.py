@@ -31,6 +31,8 @@ VENV = Path(sys.prefix)
 SHORTER = {  # command as written -> flags that keep it short in the test
     ".venv/bin/drill-sim bench": ["--steps", "20000", "--memory-hours", "0"],
     ".venv/bin/python -m pytest": ["test/test_layers.py", "-q", "-p", "no:cacheprovider"],
+    ".venv/bin/drill-sim sweep case3_theta_w0 --out maps/case3": [
+        "--axis", "theta=5,10", "--axis", "w0=75e3", "--duration", "2", "--workers", "1"],
 }
 UNTIL_STOPPED = (".venv/bin/sim_node", ".venv/bin/soft_torque", ".venv/bin/teleop")
 ALIVE_SECONDS = 4.0       # how long a program that runs until stopped is left running

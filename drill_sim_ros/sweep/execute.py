@@ -227,9 +227,10 @@ def run_sweep(spec: SweepSpec, store: SweepStore, client: Any, batch: int | None
                 progress(outcome.done, outcome.before, outcome.total)
     except KeyboardInterrupt:
         outcome.interrupted = True
+    finally:                                      # what is written stays, the rest is dropped
         client.cancel(list(futures))
-    outcome.wall = time.perf_counter() - start
-    store.compact()
+        outcome.wall = time.perf_counter() - start
+        store.compact()
     return outcome
 
 

@@ -24,6 +24,7 @@ from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 
 from ..model.params import FIELD_SPECS
 from .marks import FigureMark, figure_marks
@@ -170,9 +171,14 @@ def draw_map(data: SweepTable, a: GridAxis, b: GridAxis, metric: str, path: Path
     if mesh is not None:
         fig.colorbar(mesh, ax=list(axs[:len(panels)]), label=metric, shrink=0.9)
     _regime_legend(fig, data)
-    fig.suptitle(data.document.get("title") or data.document.get("name", "sweep"))
+    fig.suptitle(_title(data))
     fig.savefig(path, dpi=DPI)
     return path
+
+
+def _title(data: SweepTable) -> str:
+    doc = data.document
+    return doc.get("title") or f"{doc.get('base', 'sweep')}: {' x '.join(doc['axes'])}"
 
 
 def _map_panel(ax: Axes, data: SweepTable, a: GridAxis, b: GridAxis, metric: str,
@@ -269,12 +275,16 @@ def _close(a: Any, b: Any) -> bool:
 
 
 def _regime_legend(fig: Figure, data: SweepTable) -> None:
-    handles = [Line2D([], [], ls="", marker=f"${i + 1}$", ms=8, color="black",
-                      label=f"{i + 1}: {r}") for i, r in enumerate(data.regimes)]
+    """The regimes by number (as in the regions) and the figure-point marker."""
+    handles = [Line2D([], [], ls="", marker="o", ms=9, mfc="white", mec="black",
+                      label=f"{i + 1}  {r}") for i, r in enumerate(data.regimes)]
     handles.append(Line2D([], [], ls="", marker="*", ms=11, mfc="white", mec="black",
                           label="the paper's figure point"))
+    handles.append(Patch(facecolor="white", edgecolor="0.4", hatch="xx",
+                         label="kernel stopped (status)"))
     fig.legend(handles=handles, loc="outside lower center", ncols=min(3, len(handles)),
-               fontsize=8, frameon=False)
+               fontsize=8, frameon=False, title="regimes (numbered in the map; black lines "
+               "are their boundaries)", title_fontsize=8)
 
 
 def draw_bifurcation(data: SweepTable, a: GridAxis, metric: str, path: Path) -> Path:
@@ -307,6 +317,6 @@ def draw_bifurcation(data: SweepTable, a: GridAxis, metric: str, path: Path) -> 
     bottom.set_xlabel(a.label)
     if a.scale == "log":
         bottom.set_xscale("log")
-    fig.suptitle(data.document.get("title") or data.document.get("name", "sweep"))
+    fig.suptitle(_title(data))
     fig.savefig(path, dpi=DPI)
     return path

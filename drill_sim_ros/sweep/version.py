@@ -1,23 +1,37 @@
-"""The code version stored with sweep results: `git describe` of the source tree when the
-package runs from a git checkout, else the installed package's version."""
+"""The code version stored with sweep results and compared between a client and its workers:
+the commit (`git describe`, in a checkout) or the installed package's version, and a digest
+of the package's Python sources, which tells apart two trees with uncommitted edits."""
 
 from __future__ import annotations
 
 import functools
+import hashlib
 import subprocess
 from importlib import metadata
 from pathlib import Path
 
-PACKAGE_ROOT = Path(__file__).resolve().parents[2]
+PACKAGE = Path(__file__).resolve().parents[1]
 
 
 @functools.lru_cache(maxsize=1)
 def code_version() -> str:
-    """'git 595bbf1-dirty' (a checkout) or 'drill_sim_ros 0.1.0' (an install)."""
-    if (PACKAGE_ROOT / ".git").exists():
+    """'git 595bbf1 src 3fa2c1d0' (a checkout) or 'drill_sim_ros 0.1.0 src 3fa2c1d0'."""
+    return f"{_release()} src {sources_digest()[:8]}"
+
+
+def sources_digest() -> str:
+    h = hashlib.sha256()
+    for path in sorted(PACKAGE.rglob("*.py")):
+        h.update(path.relative_to(PACKAGE).as_posix().encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def _release() -> str:
+    if (PACKAGE.parent / ".git").exists():
         try:
-            out = subprocess.run(["git", "describe", "--always", "--dirty", "--tags"],
-                                 cwd=PACKAGE_ROOT, capture_output=True, text=True, timeout=10)
+            out = subprocess.run(["git", "describe", "--always", "--tags"], cwd=PACKAGE.parent,
+                                 capture_output=True, text=True, timeout=10)
             if out.returncode == 0 and out.stdout.strip():
                 return f"git {out.stdout.strip()}"
         except (OSError, subprocess.SubprocessError):
