@@ -40,6 +40,7 @@ KEPT = np.array([L.SAMPLE_FIELDS.index(name) for name in KEPT_FIELDS])
 CHUNK_SECONDS = 0.5               # kernel calls between two reads of the traces
 MIN_SAMPLES = 10                  # to judge a motion (as drill-sim run)
 MAX_SECTION_VALUES = 200          # cycle maxima kept per point for the bifurcation diagram
+LOADED_VERSION = code_version()   # of the code as imported here (not as edited later)
 
 
 @dataclass(frozen=True)
@@ -90,7 +91,7 @@ def _run(job: BatchJob) -> list[dict[str, Any]]:
     for row in rows:
         row.update(wall_time=wall / len(rows), kernel_wall_time=kernel_wall / len(rows),
                    batch=job.number, batch_points=len(rows), worker=worker,
-                   code_version=code_version())
+                   code_version=LOADED_VERSION)
     return rows
 
 

@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import re
 import sys
@@ -183,6 +184,8 @@ def check_execution(args: argparse.Namespace) -> None:
     if args.dashboard is not None and not LOOPBACK.match(args.dashboard):
         raise SpecError(f"--dashboard {args.dashboard!r}: the dashboard serves on 127.0.0.1 "
                         "only; give a port (e.g. 8787)")
+    if args.dashboard is not None and importlib.util.find_spec("bokeh") is None:
+        raise SpecError("--dashboard needs bokeh: pip install bokeh (or leave it out)")
 
 
 def _dashboard(value: str | None) -> str | None:

@@ -31,10 +31,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .axes import SpecError
-from .batch import BatchJob, PointJob, run_batch
+from .batch import LOADED_VERSION, BatchJob, PointJob, run_batch
 from .spec import Point, SweepSpec
 from .store import SweepStore
-from .version import code_version
 
 DEFAULT_CONNECT_TIMEOUT = 10.0      # s to reach an existing scheduler
 MAX_BATCH = 16                      # points per task at most, by default
@@ -159,19 +158,24 @@ def _workers_ignore_sigint() -> Iterator[None]:
 def check_workers(client: Any) -> None:
     """SweepError unless the cluster has workers running the same drill_sim_ros."""
     try:
-        versions = client.run(code_version)
+        versions = client.run(_worker_version)
     except Exception as exc:           # a worker without the package cannot unpickle it
         raise SweepError(f"the cluster's workers cannot run drill_sim_ros ({exc}); install "
                          "the same version on every worker") from None
     if not versions:
         raise SweepError("the Dask cluster has no workers; start some with `dask worker "
                          "SCHEDULER_ADDRESS --nworkers N --nthreads 1`")
-    mine = code_version()
+    mine = LOADED_VERSION
     other = {w: v for w, v in versions.items() if v != mine}
     if other:
         worker, version = next(iter(other.items()))
         raise SweepError(f"worker {worker} runs {version}, this client {mine}: install the "
                          "same drill_sim_ros on every worker")
+
+
+def _worker_version() -> str:
+    from drill_sim_ros.sweep.batch import LOADED_VERSION as loaded
+    return loaded
 
 
 @dataclass
@@ -205,7 +209,7 @@ def run_sweep(spec: SweepSpec, store: SweepStore, client: Any, batch: int | None
     workers = max(1, len(client.scheduler_info().get("workers", {})))
     jobs = make_jobs(spec, todo, batch or default_batch(len(todo), workers))
     by_index = {p.index: p for p in spec.points}
-    version = code_version()
+    version = LOADED_VERSION
     start = time.perf_counter()
     futures = {client.submit(run_job_on_worker, job, pure=False,
                              key=f"sweep-{spec.fingerprint()}-{job.number}-{os.urandom(4).hex()}"

@@ -46,6 +46,7 @@ def no_compute(monkeypatch):
     (["--axis", "theta=4:5:2", "--workers", "0"], "--workers must be at least 1"),
     (["--axis", "theta=4:5:2", "--scheduler", "8786"], "expected a Dask scheduler address"),
     (["--axis", "theta=4:5:2", "--dashboard", "0.0.0.0:8787"], "serves on 127.0.0.1 only"),
+    (["--axis", "theta=4:5:2", "--dashboard"], "--dashboard needs bokeh"),
     (["--axis", "theta=4:5:2", "--no-out"], None),
 ])
 def test_bad_input_is_refused_before_any_compute(args, needle, tmp_path, capsys, no_compute):
