@@ -23,6 +23,7 @@ from .lyapunov import LyapunovEstimate
 from .metrics import drilling_summary
 
 STEADY_RANGE = 0.01      # settled bit-speed range below this share of the mean: no oscillation
+MIN_SETTLED_SAMPLES = 10  # a settling time leaving fewer samples counts as not settled
 
 
 @dataclass(frozen=True)
@@ -132,12 +133,13 @@ def judge_motion(series: dict[str, np.ndarray], context: MotionContext,
     settled = settling(t, signals, scales=scales)
     if skip is not None:
         start, reason = float(t[0] + skip), f"start-up of {skip:g} s skipped as asked"
-    elif settled.settled:
+    elif settled.settled and np.count_nonzero(t >= settled.time) >= MIN_SETTLED_SAMPLES:
         start = settled.time
         reason = f"settled after {settled.time - t[0]:.1f} s, judged on the {settled.signal}"
     else:
         start = float(t[0] + 2.0 * (t[-1] - t[0]) / 3.0)
-        reason = "not settled: the last third of the run"
+        reason = "not settled: the last third of the run" if not settled.settled else \
+            "settled only at the end of the run: the last third"
     keep = t >= start
     if keep.sum() < 2:
         raise ValueError(f"no samples after t = {start:g} s (the run ends at {t[-1]:g} s)")

@@ -37,7 +37,8 @@ from .version import code_version
 KEPT_FIELDS = ("t", "phi2_dot", "phi1_dot", "mode", "z2", "penetration", "x1", "y1", "psi",
                "psi_dot", "theta")
 KEPT = np.array([L.SAMPLE_FIELDS.index(name) for name in KEPT_FIELDS])
-CHUNK_SECONDS = 0.5               # kernel calls between two reads of the traces
+CHUNK_SECONDS = 0.5               # kernel calls between two reads of the traces ...
+CHUNK_ROWS = 1024                 # ... holding at most this many samples per point
 MIN_SAMPLES = 10                  # to judge a motion (as drill-sim run)
 MAX_SECTION_VALUES = 200          # cycle maxima kept per point for the bifurcation diagram
 LOADED_VERSION = code_version()   # of the code as imported here (not as edited later)
@@ -102,7 +103,8 @@ def _advance(ens: Ensemble, loops: list[ControlLoop | None], job: BatchJob
     closed_loop.py: its controller and the rig's command gate) sets its speed from its latest
     sample, then one compiled call advances every member."""
     controlled = [loop for loop in loops if loop is not None]
-    period = controlled[0].steps if controlled else max(1, int(CHUNK_SECONDS / ens.dt))
+    period = controlled[0].steps if controlled else \
+        max(1, min(int(CHUNK_SECONDS / ens.dt), job.decimation * CHUNK_ROWS))
     kept = np.zeros((len(ens), job.steps // job.decimation + 1, KEPT.size))
     filled = np.zeros(len(ens), dtype=np.int64)
     done = 0
@@ -128,7 +130,8 @@ def _row(job: BatchJob, point: PointJob, sim: Simulator, data: np.ndarray,
         "sample_interval": job.decimation * point.params.dt}
     if len(data) < MIN_SAMPLES:
         return {**row, "motion": "too short", "torsion": NOT_JUDGED, "whirl": "",
-                "regime": NOT_JUDGED, "section_values": []}
+                "regime": NOT_JUDGED, "note": f"only {len(data)} samples",
+                "section_values": []}
     series = {name: data[:, j] for j, name in enumerate(KEPT_FIELDS)}
     context = MotionContext.of(point.params)
     try:
@@ -138,7 +141,7 @@ def _row(job: BatchJob, point: PointJob, sim: Simulator, data: np.ndarray,
             motion = judge_motion(series, context, job.skip, largest_lyapunov(sim, twin))
     except (ValueError, ArithmeticError) as exc:
         return {**row, "motion": "not judged", "torsion": NOT_JUDGED, "whirl": "",
-                "regime": f"{NOT_JUDGED}: {exc}", "section_values": []}
+                "regime": NOT_JUDGED, "note": str(exc), "section_values": []}
     return {**row, **_judgement(motion, point.params, series, context)}
 
 
@@ -165,7 +168,7 @@ def _judgement(motion: Motion, params: SimParams, series: dict[str, np.ndarray],
             "lyapunov_high": est.high if est else math.nan,
             "lyapunov_verdict": est.verdict if est else "",
             "torsion": regime.torsion, "whirl": regime.whirl, "regime": regime.text,
-            "section_values": section_values(motion, series)}
+            "note": motion.start_reason, "section_values": section_values(motion, series)}
 
 
 def section_values(motion: Motion, series: dict[str, np.ndarray]) -> list[float]:

@@ -124,7 +124,9 @@ def connect(scheduler: str | None = None, workers: int | None = None,
     with dask.config.set(no_pages), _workers_ignore_sigint():
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                                processes=True, host="127.0.0.1", dashboard_address=dashboard,
-                               silence_logs=logging.ERROR, config=worker_pages)
+                               silence_logs=logging.ERROR, config=worker_pages,
+                               scheduler_kwargs=None if dashboard else
+                               {"dashboard_address": "127.0.0.1:0"})   # any free port
     try:
         with Client(cluster) as client:
             yield client

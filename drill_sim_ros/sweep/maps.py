@@ -171,7 +171,9 @@ def draw_map(data: SweepTable, a: GridAxis, b: GridAxis, metric: str, path: Path
     if mesh is not None:
         fig.colorbar(mesh, ax=list(axs[:len(panels)]), label=metric, shrink=0.9)
     _regime_legend(fig, data)
-    fig.suptitle(_title(data))
+    total = math.prod(len(x.values) for x in data.axes if x not in (a, b) and len(x.values) > 1)
+    more = f" (the first {len(panels)} of {total} panels)" if total > len(panels) else ""
+    fig.suptitle(_title(data) + more)
     fig.savefig(path, dpi=DPI)
     return path
 
@@ -291,7 +293,7 @@ def draw_bifurcation(data: SweepTable, a: GridAxis, metric: str, path: Path) -> 
     """Cycle maxima of the bit speed after settling against axis `a`, and `metric`."""
     fig = Figure(figsize=(8.0, 7.0), layout="constrained")
     top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=(3, 1.3))
-    rows = sorted(data.rows(), key=lambda r: r[a.name])
+    rows = sorted(data.rows(), key=lambda r: a.where(r[a.name]))
     for k, regime in enumerate(data.regimes):
         xs, ys = [], []
         for r in rows:
@@ -305,11 +307,11 @@ def draw_bifurcation(data: SweepTable, a: GridAxis, metric: str, path: Path) -> 
         x = a.where(mark.values.get(a.name))
         if x is not None:
             top.axvline(x, color="0.3", lw=0.8, ls=":")
-            top.annotate(mark.label, (x, 1.0), xycoords=("data", "axes fraction"),
-                         xytext=(2, -12), textcoords="offset points", fontsize=8,
-                         rotation=90, va="top")
+            top.annotate(mark.label, (x, 0.0), xycoords=("data", "axes fraction"),
+                         xytext=(3, 4), textcoords="offset points", fontsize=8,
+                         rotation=90, va="bottom", fontweight="bold")
     top.set_ylabel("bit speed, cycle maxima after settling (rad/s)")
-    top.legend(fontsize=8, markerscale=4, loc="upper left")
+    top.legend(fontsize=8, markerscale=4, loc="upper right")
     x = [a.where(r[a.name]) for r in rows]
     y = [np.nan if r.get(metric) is None else r[metric] for r in rows]
     bottom.plot(x, y, marker="o", ms=3, lw=1, color="black")
@@ -317,6 +319,9 @@ def draw_bifurcation(data: SweepTable, a: GridAxis, metric: str, path: Path) -> 
     bottom.set_xlabel(a.label)
     if a.scale == "log":
         bottom.set_xscale("log")
+    if a.scale == "list":
+        bottom.set_xticks(a.positions, [f"{v:g}" if isinstance(v, float) else str(v)
+                                        for v in a.values])
     fig.suptitle(_title(data))
     fig.savefig(path, dpi=DPI)
     return path

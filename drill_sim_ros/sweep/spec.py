@@ -358,7 +358,7 @@ def load_spec(name_or_path: str | None, options: dict[str, Any] | None = None,
     """The spec of a preset or file (or of the command line alone when None), with
     `options` (spec keys from the command line) overriding the file's."""
     if name_or_path is None:
-        doc, name, folder = {}, "sweep", None
+        doc, name, folder = {}, "from the command line", None
     else:
         path = spec_path(name_or_path)
         doc, name, folder = read_spec_file(path), path.stem, path.parent

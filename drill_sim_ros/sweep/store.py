@@ -148,7 +148,7 @@ def _check_same(folder: Path, saved: dict[str, Any], spec: SweepSpec) -> None:
         differ.remove("params")
         differ += [f"parameter {k}" for k in b if a.get(k) != b[k]]
     what = ", ".join(differ) or "the spec"
-    raise SpecError(f"--out {folder} holds a sweep of another spec ({what} differ); results "
+    raise SpecError(f"--out {folder} holds a sweep of another spec (different {what}); results "
                     "are never mixed: choose a new folder, or remove this one")
 
 

@@ -173,3 +173,18 @@ def test_estimate_needs_enough_intervals_and_reports_undecided():
         benettin(MapTwin(lambda x: x, 0.0, 1.0), 1.0, 5, 1.0)
     est = LyapunovEstimate(0.05, -0.01, 0.11, 100, 0.5, 10, 1e-7)
     assert est.verdict == "undecided" and "+0.050 1/s" in est.describe()
+
+
+def test_a_motion_settling_only_at_the_very_end_is_judged_on_the_last_third(monkeypatch):
+    """An intermittent motion whose last window is quieter gave a settling time at the last
+    sample (Case III, theta = 4.6 rad/s, 300 s): no samples were left to judge."""
+    from drill_sim_ros.analysis import motion as M
+    t = np.linspace(0.0, 30.0, 3001)
+    series = {k: np.zeros_like(t) for k in ("mode", "z2", "penetration", "x1", "y1", "psi",
+                                            "psi_dot", "phi1_dot", "theta")}
+    series.update(t=t, phi2_dot=5.0 + np.sin(t))
+    monkeypatch.setattr(M, "settling", lambda *a, **k: A.Settling(30.0, True, 3.0, "bit speed"))
+    motion = M.judge_motion(series, M.MotionContext(5.0, None, False, 0.0445, 0.1))
+    assert motion.start == pytest.approx(20.0)
+    assert motion.start_reason == "settled only at the end of the run: the last third"
+

@@ -72,7 +72,7 @@ def test_an_unreachable_scheduler_is_refused_with_a_message(tmp_path, capsys):
 def test_a_changed_spec_in_the_same_folder_is_refused(tmp_path, capsys, no_compute):
     SweepStore.open(tmp_path / "out", tiny_spec("theta=4:5:2"))
     assert main(BASE + ["--axis", "theta=4:5:3", "--out", str(tmp_path / "out")]) == 2
-    assert "holds a sweep of another spec (axes differ)" in capsys.readouterr().err
+    assert "holds a sweep of another spec (different axes)" in capsys.readouterr().err
 
 
 def test_list_names_the_presets(capsys):

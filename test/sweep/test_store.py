@@ -42,9 +42,9 @@ def test_parts_compact_into_one_sorted_row_per_point_with_the_spec(tmp_path):
 def test_a_changed_spec_is_refused_naming_what_differs(tmp_path):
     SweepStore.open(tmp_path / "out", tiny_spec("theta=5:8:4"))
     SweepStore.open(tmp_path / "out", tiny_spec("theta=5:8:4", metric="bit_speed_max"))
-    with pytest.raises(SpecError, match="another spec \\(axes differ\\)"):
+    with pytest.raises(SpecError, match="another spec \\(different axes\\)"):
         SweepStore.open(tmp_path / "out", tiny_spec("theta=5:8:5"))
-    with pytest.raises(SpecError, match="duration, parameter initial_state differ"):
+    with pytest.raises(SpecError, match="different duration, parameter initial_state"):
         SweepStore.open(tmp_path / "out", tiny_spec("theta=5:8:4", duration=3.0,
                                                     start="rest"))
     (tmp_path / "other").mkdir()
