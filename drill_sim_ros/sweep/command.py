@@ -13,6 +13,7 @@ import argparse
 import importlib.util
 import os
 import re
+import signal
 import sys
 from pathlib import Path
 from typing import Any
@@ -119,6 +120,7 @@ def _command(args: argparse.Namespace) -> int:
         f"an embedded Dask cluster of {args.workers or os.cpu_count()} worker processes"
     print(f"{len(spec.points) - before} points to compute on {where}"
           + (f" ({before} already in {args.out})" if before else ""), flush=True)
+    signal.signal(signal.SIGTERM, _stop)        # a batch system's stop: as Ctrl-C
     with connect(args.scheduler, args.workers, _dashboard(args.dashboard),
                  args.connect_timeout) as client:
         cores = sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values())
@@ -130,6 +132,10 @@ def _command(args: argparse.Namespace) -> int:
     print(f"{outcome.done} points in {outcome.wall:.1f} s wall: {rate:.2f} points/s, "
           f"{rate / max(cores, 1):.3f} points/s per core ({cores} cores)")
     return finish(args, spec, outcome)
+
+
+def _stop(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
 
 
 def finish(args: argparse.Namespace, spec: SweepSpec, outcome: Any) -> int:
