@@ -68,9 +68,12 @@ class BatchJob:
 
 def run_batch(job: BatchJob) -> list[dict[str, Any]]:
     """One row per point: metrics, regime, status, wall time. The kernel uses at most one of
-    the calling thread's numba threads per point (a thread more only costs its start-up)."""
+    the calling thread's numba threads per point (a thread more only costs its start-up),
+    and one only for points with a controller (a call per control period is too short to
+    share: on a busy machine, waiting for the threads costs more than the steps)."""
     threads = numba.get_num_threads()
-    numba.set_num_threads(max(1, min(threads, len(job.points))))
+    controlled = any(p.controller != "none" for p in job.points)
+    numba.set_num_threads(1 if controlled else max(1, min(threads, len(job.points))))
     try:
         return _run(job)
     finally:
