@@ -9,5 +9,6 @@ axes:
 duration: 600                 # s per point: at mu_r = 0.6 the whirl breaks loose after 2-4 min
 start: steady
 settling: auto
-sample_rate: 1000
+sample_rate: 500              # Hz, as the claim tests judge the Sec. 5 figures ...
+max_samples: 300001           # ... over the whole 600 s (26 MB per point)
 metric: ssi

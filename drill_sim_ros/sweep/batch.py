@@ -159,7 +159,7 @@ def _judgement(motion: Motion, params: SimParams, series: dict[str, np.ndarray],
     t = series["t"]
     after = t >= motion.start
     span = float(t[after][-1] - t[after][0]) if after.sum() > 1 else 0.0
-    regime = regime_of(m, context.lateral, span)
+    regime = regime_of(m, context.lateral, span, motion.steady)
     est = motion.lyapunov
     return {**m, "rop_over_v0": m["mean_rop"] / params.v0 if params.v0 and params.axial
             else math.nan,

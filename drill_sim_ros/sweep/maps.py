@@ -13,6 +13,7 @@ Range axes are drawn to scale (log axes on a log scale); list axes as equal cell
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass
@@ -32,6 +33,9 @@ from .store import read_document, read_table
 
 DPI = 100
 MAX_PANELS = 12
+SSI_CAP = 2.0
+LEGEND_CHARS = 110          # characters of 8 pt legend text across a figure
+IRREGULAR = ("aperiodic", "chaotic")   # dotted cells: the motion does not repeat
 REGIME_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple",
                  "tab:brown", "tab:pink", "tab:gray", "tab:olive", "tab:cyan")
 
@@ -108,6 +112,7 @@ class SweepTable:
         names = list(self.columns)
         return [dict(zip(names, values)) for values in zip(*self.columns.values())]
 
+    @functools.cached_property
     def marks(self) -> list[FigureMark]:
         params = self.document.get("identity", {}).get("params")
         if params is None:
@@ -157,25 +162,43 @@ def draw_map(data: SweepTable, a: GridAxis, b: GridAxis, metric: str, path: Path
     panels = _panels(data, (a, b))
     cols = min(len(panels), 2)
     rows_n = math.ceil(len(panels) / cols)
-    fig = Figure(figsize=(6.4 * cols, 4.6 * rows_n + 1.2), layout="constrained")
+    handles, legend_cols = regime_handles(data)
+    legend_rows = math.ceil(len(handles) / legend_cols)
+    fig = Figure(figsize=(6.4 * cols, 4.6 * rows_n + 0.6 + 0.2 * legend_rows),
+                 layout="constrained")
     axs = np.atleast_1d(fig.subplots(rows_n, cols, squeeze=False).ravel())
-    values = [v for v in data.columns[metric] if v is not None and math.isfinite(v)]
-    vmin = 0.0 if metric == "ssi" or (values and min(values) >= 0) else min(values, default=0)
-    vmax = max(values, default=1.0) or 1.0
+    limits, capped = colour_limits(data.columns[metric], metric)
     mesh = None
     for ax, fixed in zip(axs, panels):
-        mesh = _map_panel(ax, data, a, b, metric, fixed, (vmin, vmax))
+        mesh = _map_panel(ax, data, a, b, metric, fixed, limits)
         ax.set_title(_fixed_title(fixed), fontsize=10, loc="left")
     for ax in axs[len(panels):]:
         ax.set_visible(False)
     if mesh is not None:
-        fig.colorbar(mesh, ax=list(axs[:len(panels)]), label=metric, shrink=0.9)
-    _regime_legend(fig, data)
+        label = f"{metric} (above {limits[1]:.3g} in the top colour)" if capped else metric
+        fig.colorbar(mesh, ax=list(axs[:len(panels)]), label=label, shrink=0.9,
+                     extend="max" if capped else "neither")
+    fig.legend(handles=handles, loc="outside lower center", ncols=legend_cols, fontsize=8,
+               frameon=False, title="regimes (numbered in the map; black lines are their "
+               "boundaries)", title_fontsize=8)
     total = math.prod(len(x.values) for x in data.axes if x not in (a, b) and len(x.values) > 1)
     more = f" (the first {len(panels)} of {total} panels)" if total > len(panels) else ""
     fig.suptitle(_title(data) + more)
     fig.savefig(path, dpi=DPI)
     return path
+
+
+def colour_limits(values: list[Any], metric: str) -> tuple[tuple[float, float], bool]:
+    """(vmin, vmax) of the colour scale and whether values above vmax exist: from 0 for a
+    metric that is never negative; up to SSI_CAP for the SSI (beyond it the bit stops and
+    bounces; larger values would wash out the stick-slip range), else the 98th percentile."""
+    finite = np.array([v for v in values if v is not None and math.isfinite(v)], dtype=float)
+    if finite.size == 0:
+        return (0.0, 1.0), False
+    low = 0.0 if finite.min() >= 0 else float(finite.min())
+    cap = SSI_CAP if metric == "ssi" else float(np.percentile(finite, 98))
+    high = min(float(finite.max()), max(cap, low + 1e-12))
+    return (low, high if high > low else low + 1.0), bool(finite.max() > high)
 
 
 def _title(data: SweepTable) -> str:
@@ -188,6 +211,7 @@ def _map_panel(ax: Axes, data: SweepTable, a: GridAxis, b: GridAxis, metric: str
     grid = np.full((len(b.values), len(a.values)), np.nan)
     ids = np.full(grid.shape, -1)
     failed = np.zeros(grid.shape, dtype=bool)
+    irregular = np.zeros(grid.shape, dtype=bool)
     for row in data.rows():
         if any(row.get(k) != v for k, v in fixed.items()):
             continue
@@ -196,6 +220,7 @@ def _map_panel(ax: Axes, data: SweepTable, a: GridAxis, b: GridAxis, metric: str
         grid[j, i] = np.nan if value is None else value
         ids[j, i] = data.regimes.index(row["regime"])
         failed[j, i] = row["status"] != 0
+        irregular[j, i] = row.get("motion") in IRREGULAR
     xe, ye = a.edges, b.edges
     mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(grid), cmap="viridis",
                          vmin=limits[0], vmax=limits[1])
@@ -203,8 +228,10 @@ def _map_panel(ax: Axes, data: SweepTable, a: GridAxis, b: GridAxis, metric: str
         ax.fill_between(xe[i:i + 2], ye[j], ye[j + 1], facecolor="none", hatch="xx",
                         edgecolor="0.4", linewidth=0)
     ax.add_collection(LineCollection(_boundaries(ids, xe, ye), colors="black", linewidths=1.6))
-    _number_regions(ax, ids, a.positions, b.positions)
-    _draw_marks(ax, data, a, b, fixed)
+    jj, ii = np.nonzero(irregular)
+    ax.plot(a.positions[ii], b.positions[jj], ls="", marker=".", ms=3, color="white")
+    marked = _draw_marks(ax, data, a, b, fixed)
+    _number_regions(ax, ids, a.positions, b.positions, marked)
     for axis, set_scale, set_ticks, set_labels in ((a, ax.set_xscale, ax.set_xticks,
                                                     ax.set_xticklabels),
                                                    (b, ax.set_yscale, ax.set_yticks,
@@ -234,8 +261,10 @@ def _boundaries(ids: np.ndarray, xe: np.ndarray, ye: np.ndarray) -> list:
     return segments
 
 
-def _number_regions(ax: Axes, ids: np.ndarray, x: np.ndarray, y: np.ndarray) -> None:
-    """The regime number at the middle cell of every connected region of one regime."""
+def _number_regions(ax: Axes, ids: np.ndarray, x: np.ndarray, y: np.ndarray,
+                    marked: set[tuple[int, int]]) -> None:
+    """The regime number at the middle cell of every connected region of one regime (away
+    from a figure point and its label, where the region has other cells)."""
     seen = np.zeros(ids.shape, dtype=bool)
     for start in zip(*np.nonzero(ids >= 0)):
         if seen[start]:
@@ -251,23 +280,30 @@ def _number_regions(ax: Axes, ids: np.ndarray, x: np.ndarray, y: np.ndarray) -> 
                     seen[nj, ni] = True
                     stack.append((nj, ni))
         cj, ci = np.mean(cells, axis=0)
-        j, i = min(cells, key=lambda c: (c[0] - cj) ** 2 + (c[1] - ci) ** 2)
+        free = [c for c in cells if all(abs(c[0] - m[0]) > 1 or abs(c[1] - m[1]) > 3
+                                        for m in marked)] or cells
+        j, i = min(free, key=lambda c: (c[0] - cj) ** 2 + (c[1] - ci) ** 2)
         ax.text(x[i], y[j], str(ids[start] + 1), ha="center", va="center", fontsize=8,
                 bbox=dict(boxstyle="circle,pad=0.2", fc="white", ec="black", lw=0.6))
 
 
 def _draw_marks(ax: Axes, data: SweepTable, a: GridAxis, b: GridAxis,
-                fixed: dict[str, Any]) -> None:
-    for mark in data.marks():
+                fixed: dict[str, Any]) -> set[tuple[int, int]]:
+    """Stars and labels at the paper's figure points; returns the cells they fall in."""
+    cells = set()
+    for mark in data.marks:
         if any(not _close(mark.values.get(k), v) for k, v in fixed.items()):
             continue
         x, y = a.where(mark.values.get(a.name)), b.where(mark.values.get(b.name))
         if x is None or y is None:
             continue
+        cells.add((int(np.argmin(np.abs(b.positions - y))),
+                   int(np.argmin(np.abs(a.positions - x)))))
         ax.plot([x], [y], marker="*", ms=13, mfc="white", mec="black", mew=1.0, zorder=5)
         ax.annotate(mark.label, (x, y), xytext=(6, 6), textcoords="offset points",
                     fontsize=8, fontweight="bold", color="black",
                     bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
+    return cells
 
 
 def _close(a: Any, b: Any) -> bool:
@@ -276,17 +312,19 @@ def _close(a: Any, b: Any) -> bool:
     return a == b
 
 
-def _regime_legend(fig: Figure, data: SweepTable) -> None:
-    """The regimes by number (as in the regions) and the figure-point marker."""
+def regime_handles(data: SweepTable) -> tuple[list, int]:
+    """Legend entries (the regimes by number, as in the regions, and the markers) and how
+    many columns of 8 pt text fit across a map."""
     handles = [Line2D([], [], ls="", marker="o", ms=9, mfc="white", mec="black",
                       label=f"{i + 1}  {r}") for i, r in enumerate(data.regimes)]
     handles.append(Line2D([], [], ls="", marker="*", ms=11, mfc="white", mec="black",
                           label="the paper's figure point"))
+    handles.append(Line2D([], [], ls="", marker=".", ms=6, color="0.3",
+                          label="dot: the motion does not repeat"))
     handles.append(Patch(facecolor="white", edgecolor="0.4", hatch="xx",
                          label="kernel stopped (status)"))
-    fig.legend(handles=handles, loc="outside lower center", ncols=min(3, len(handles)),
-               fontsize=8, frameon=False, title="regimes (numbered in the map; black lines "
-               "are their boundaries)", title_fontsize=8)
+    longest = max(len(h.get_label()) for h in handles)
+    return handles, max(1, min(3, len(handles), LEGEND_CHARS // (longest + 6)))
 
 
 def draw_bifurcation(data: SweepTable, a: GridAxis, metric: str, path: Path) -> Path:
@@ -303,7 +341,7 @@ def draw_bifurcation(data: SweepTable, a: GridAxis, metric: str, path: Path) -> 
                 ys += list(values)
         top.plot(xs, ys, ls="", marker=".", ms=2.5, color=REGIME_COLORS[k % 10],
                  label=f"{k + 1}: {regime}")
-    for mark in data.marks():
+    for mark in data.marks:
         x = a.where(mark.values.get(a.name))
         if x is not None:
             top.axvline(x, color="0.3", lw=0.8, ls=":")

@@ -2,26 +2,28 @@
 or backward whirl, local or global.
 
     label = regime_of(motion.metrics, lateral=True)
-    label.torsion     # 'no stick-slip', 'stick-slip', 'bit bounce', 'stick-slip + bit bounce'
+    label.torsion     # 'no stick-slip, steady', 'stick-slip', 'bit bounce', ...
     label.whirl       # 'no whirl', 'backward whirl (global)', 'forward whirl (local)', ...
     label.text        # 'stick-slip; backward whirl (global)'
 
 The rules read the metrics of analysis.motion over the settled motion (after the settling
 time; metrics.drilling_summary), nothing else:
 - stick-slip: the bit sticks (mode 5) at least STICK_MIN of the time; bit bounce: the bit
-  leaves the rock (mode 4) at least BOUNCE_MIN of the time;
+  leaves the rock (mode 4) at least BOUNCE_MIN of the time; otherwise no stick-slip, steady
+  (the bit speed does not oscillate: steady drilling is stable) or oscillating (a torsional
+  limit cycle or chaos without sticking, Fig. 10b);
 - global whirl: the pipe centre goes round the hole: it visits all four quadrants of the
   section (each at least QUADRANT_MIN of the time) and revolves at least WHIRL_RATE_MIN rev/s
   on average (net revolutions over the settled time); local whirl: it sweeps three quadrants
-  (the paper's Fig. 12b, "reaching quadrants II and IV") without going round; otherwise (it
-  rests or rocks against the wall in one place, or collides at random without revolving) no
-  whirl;
+  along the wall, in contact at least LOCAL_CONTACT_MIN of the time (the paper's Fig. 12b,
+  "reaching quadrants II and IV"), without going round; otherwise (it rests or rocks against
+  the wall in one place, or collides with it at random without revolving) no whirl;
 - direction: backward when more than half of the whirl speed (|psi_dot| weighted) is against
   the pipe's rotation, forward when less than half, alternating within ALTERNATING of a half
   (Fig. 13b).
 The presets' claims fix the thresholds: Fig. 12a/12b/14b/14c (quadrant III or III-IV, no net
-revolution) give no whirl, Fig. 14a (random collisions, 0.02 rev/s) no whirl, Figs. 12c, 12d,
-14d (every quadrant, mostly backward) global backward whirl.
+revolution) give no whirl, Fig. 14a (random collisions, 33 % contact, 0.02 rev/s) no whirl,
+Figs. 12c, 12d, 14d (every quadrant, mostly backward) global backward whirl.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ STICK_MIN = 1e-3          # share of the settled time in mode 5
 BOUNCE_MIN = 1e-3         # share in mode 4
 QUADRANT_MIN = 0.03       # share of the time a quadrant counts as visited
 WHIRL_RATE_MIN = 0.05     # rev/s of net revolution for a global whirl
+LOCAL_CONTACT_MIN = 0.9   # share of the time in the wall for a local whirl
 ALTERNATING = 0.1         # backward speed share within 0.5 +/- this: alternating
 QUADRANTS = ("I", "II", "III", "IV")
 NOT_JUDGED = "not judged"
@@ -51,14 +54,16 @@ class Regime:
         return f"{self.torsion}; {self.whirl}" if self.whirl else self.torsion
 
 
-def torsion_label(m: dict[str, float]) -> str:
+def torsion_label(m: dict[str, float], steady: bool = False) -> str:
     stick = m["stick_fraction"] >= STICK_MIN
     bounce = m["bounce_fraction"] >= BOUNCE_MIN
     if stick and bounce:
         return "stick-slip + bit bounce"
     if bounce:
         return "bit bounce"
-    return "stick-slip" if stick else "no stick-slip"
+    if stick:
+        return "stick-slip"
+    return "no stick-slip, steady" if steady else "no stick-slip, oscillating"
 
 
 def whirl_label(m: dict[str, float], span: float) -> str:
@@ -67,7 +72,7 @@ def whirl_label(m: dict[str, float], span: float) -> str:
     rate = abs(m["whirl_net_revolutions"]) / span if span > 0 else 0.0
     if visited == 4 and rate >= WHIRL_RATE_MIN:
         extent = "global"
-    elif visited == 3:
+    elif visited == 3 and m["contact_fraction"] >= LOCAL_CONTACT_MIN:
         extent = "local"
     else:
         return "no whirl"
@@ -80,8 +85,10 @@ def whirl_direction(backward_speed_share: float) -> str:
     return "backward" if backward_speed_share > 0.5 else "forward"
 
 
-def regime_of(m: dict[str, float], lateral: bool, span: float) -> Regime:
-    """The regime of a settled motion with metrics `m` (analysis.motion) over `span` s."""
+def regime_of(m: dict[str, float], lateral: bool, span: float, steady: bool = False
+              ) -> Regime:
+    """The regime of a settled motion with metrics `m` (analysis.motion) over `span` s;
+    `steady`: its bit speed does not oscillate (analysis.motion.Motion.steady)."""
     if any(not math.isfinite(m[k]) for k in ("stick_fraction", "bounce_fraction")):
         return Regime(NOT_JUDGED, "")
-    return Regime(torsion_label(m), whirl_label(m, span) if lateral else "")
+    return Regime(torsion_label(m, steady), whirl_label(m, span) if lateral else "")
