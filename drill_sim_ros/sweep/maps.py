@@ -281,8 +281,12 @@ def _number_regions(ax: Axes, ids: np.ndarray, x: np.ndarray, y: np.ndarray,
                     stack.append((nj, ni))
         cj, ci = np.mean(cells, axis=0)
         free = [c for c in cells if all(abs(c[0] - m[0]) > 1 or abs(c[1] - m[1]) > 3
-                                        for m in marked)] or cells
-        j, i = min(free, key=lambda c: (c[0] - cj) ** 2 + (c[1] - ci) ** 2)
+                                        for m in marked)]
+        if free:
+            j, i = min(free, key=lambda c: (c[0] - cj) ** 2 + (c[1] - ci) ** 2)
+        else:                              # every cell is near a mark: the farthest one
+            j, i = max(cells, key=lambda c: min(abs(c[0] - m[0]) + abs(c[1] - m[1])
+                                                for m in marked))
         ax.text(x[i], y[j], str(ids[start] + 1), ha="center", va="center", fontsize=8,
                 bbox=dict(boxstyle="circle,pad=0.2", fc="white", ec="black", lw=0.6))
 
@@ -350,9 +354,17 @@ def draw_bifurcation(data: SweepTable, a: GridAxis, metric: str, path: Path) -> 
                          rotation=90, va="bottom", fontweight="bold")
     top.set_ylabel("bit speed, cycle maxima after settling (rad/s)")
     top.legend(fontsize=8, markerscale=4, loc="upper right")
+    _clip_outliers(top, [v for r in rows for v in (r.get("section_values") or [])])
     x = [a.where(r[a.name]) for r in rows]
     y = [np.nan if r.get(metric) is None else r[metric] for r in rows]
     bottom.plot(x, y, marker="o", ms=3, lw=1, color="black")
+    if metric == "ssi":
+        bottom.axhline(1.0, color="0.5", lw=0.8, ls="--")
+        bottom.annotate("SSI = 1: the bit stops", (1.0, 1.0), xycoords=("axes fraction", "data"),
+                        xytext=(-4, 3), textcoords="offset points", ha="right", fontsize=8,
+                        color="0.3")
+        bottom.set_ylim(0, min(max((v for v in y if math.isfinite(v)), default=2.0),
+                               SSI_CAP * 2) * 1.05)
     bottom.set_ylabel(metric)
     bottom.set_xlabel(a.label)
     if a.scale == "log":
@@ -363,3 +375,20 @@ def draw_bifurcation(data: SweepTable, a: GridAxis, metric: str, path: Path) -> 
     fig.suptitle(_title(data))
     fig.savefig(path, dpi=DPI)
     return path
+
+
+def _clip_outliers(ax: Axes, values: list[float]) -> None:
+    """Limit the y axis to the 99.5th percentile of `values` (widened by a tenth) when a few
+    extreme maxima (the bit thrown forward after a bounce) would squash the rest; say so."""
+    v = np.asarray([x for x in values if math.isfinite(x)], dtype=float)
+    if v.size < 20:
+        return
+    top = float(np.percentile(v, 99.5))
+    low = float(v.min())
+    span = top - low
+    above = v > top + 0.1 * span
+    if above.any():
+        ax.set_ylim(low - 0.05 * span, top + 0.1 * span)
+        ax.text(0.01, 0.98, f"{int(above.sum())} maxima above, up to {v.max():.0f} rad/s, "
+                "not shown", transform=ax.transAxes, fontsize=8, va="top")
+
