@@ -37,6 +37,11 @@
   <exec_depend>python3-bokeh</exec_depend>
   <exec_depend>python3-tornado</exec_depend>
   <exec_depend>python3-websockets</exec_depend>
+  <!-- drill-sim sweep: Dask distributed and the Parquet writer (Debian/Ubuntu package names;
+       not rosdep keys yet: pip install 'dask[distributed]' pyarrow) -->
+  <exec_depend>python3-dask</exec_depend>
+  <exec_depend>python3-distributed</exec_depend>
+  <exec_depend>python3-pyarrow</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <!-- the unit factors are checked against pint; the WITS feed is decoded by witskit

@@ -1,6 +1,6 @@
 """One-way layering: model/ imports only numpy, numba and the standard library (never rclpy);
-analysis/, rig/, live/, telemetry/, wits/ and the offline tools import no rclpy either; only
-ros/ does."""
+analysis/, rig/, live/, telemetry/, wits/, sweep/ and the offline tools import no rclpy
+either; only ros/ does."""
 
 import ast
 import subprocess
@@ -29,7 +29,7 @@ def test_model_imports_only_numpy_numba_and_stdlib():
 
 
 def test_offline_layers_import_no_rclpy():
-    for sub in ("model", "analysis", "rig", "live", "telemetry", "wits"):
+    for sub in ("model", "analysis", "rig", "live", "telemetry", "wits", "sweep"):
         for path in sorted((PACKAGE / sub).glob("*.py")):
             assert "rclpy" not in imported_roots(path), path
 
