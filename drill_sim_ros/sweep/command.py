@@ -150,9 +150,7 @@ def finish(args: argparse.Namespace, spec: SweepSpec, outcome: Any) -> int:
         return 130
     print(f"table: {table}")
     if not args.no_plot:
-        from .maps import plot_sweep
-        for path in plot_sweep(args.out, args.metric):
-            print(f"plot: {path}")
+        draw_maps(args.out, args.metric)
     if outcome is not None and not outcome.complete:
         print(f"{outcome.total - outcome.before - outcome.done} points missing; run the same "
               "command again to retry them", file=sys.stderr)
@@ -198,12 +196,23 @@ def _dashboard(value: str | None) -> str | None:
 
 
 def redraw(folder: Path, metric: str | None) -> int:
-    from .maps import plot_sweep
     if not (folder / "sweep.json").is_file():
         raise SpecError(f"--plot {folder}: not a sweep folder (no sweep.json)")
-    for path in plot_sweep(folder, metric):
-        print(f"plot: {path}")
+    draw_maps(folder, metric)
     return 0
+
+
+def draw_maps(folder: Path, metric: str | None) -> None:
+    """Draw the folder's maps; a drawing failure is one line, the table stays as it is."""
+    from .execute import SweepError
+    from .maps import plot_sweep
+    try:
+        paths = plot_sweep(folder, metric)
+    except (RuntimeError, OverflowError) as exc:     # the renderer (e.g. FreeType)
+        raise SweepError(f"drawing the maps of {folder} failed ({type(exc).__name__}: "
+                         f"{exc}); the table is kept") from None
+    for path in paths:
+        print(f"plot: {path}")
 
 
 def list_presets() -> int:

@@ -363,8 +363,8 @@ def draw_bifurcation(data: SweepTable, a: GridAxis, metric: str, path: Path) -> 
         bottom.annotate("SSI = 1: the bit stops", (1.0, 1.0), xycoords=("axes fraction", "data"),
                         xytext=(-4, 3), textcoords="offset points", ha="right", fontsize=8,
                         color="0.3")
-        bottom.set_ylim(0, min(max((v for v in y if math.isfinite(v)), default=2.0),
-                               SSI_CAP * 2) * 1.05)
+        highest = max((v for v in y if math.isfinite(v)), default=2.0)
+        bottom.set_ylim(0, min(max(highest, 1.2), SSI_CAP * 2) * 1.05)   # the SSI = 1 line in
     bottom.set_ylabel(metric)
     bottom.set_xlabel(a.label)
     if a.scale == "log":

@@ -61,3 +61,15 @@ def test_maps_and_bifurcation_diagrams_are_drawn(tmp_path):
     paths = plot_sweep(tmp_path / "line")
     assert [p.name for p in paths] == ["bifurcation_theta.png"]
     assert all(p.stat().st_size < 200_000 for p in paths)
+
+
+def test_a_bifurcation_diagram_of_steady_points_is_drawn(tmp_path):
+    """All SSI about 1e-11 (the string steady at every speed): the SSI axis still shows its
+    SSI = 1 line instead of a label drawn millions of pixels away (a FreeType overflow)."""
+    line = tiny_spec("theta=5,10")
+    store = SweepStore.open(tmp_path / "line", line)
+    store.write_batch([{"point": p.index, "ssi": 3e-11, "status": 0,
+                        "regime": "no stick-slip, steady", "code_version": "v",
+                        "section_values": [p.values["theta"]]} for p in line.points],
+                      {p.index: p for p in line.points}, "v")
+    assert [p.name for p in plot_sweep(tmp_path / "line")] == ["bifurcation_theta.png"]
