@@ -116,8 +116,9 @@ def settling(t: np.ndarray, signals: Sequence[np.ndarray] | dict[str, np.ndarray
     oscillation cycles have there (none for a limit cycle). The motion has settled once
     (a) no sample leaves the widened band any more (a decaying start-up excluded) and
     (b) every window reaches about as far, and varies about as much (standard deviation), as
-    the windows of the last third do (a growing oscillation or a quiet spell excluded). It has not settled when the last third itself still drifts by more than the
-    tolerance. `scales` (by signal name) sets a least width for the tolerance, in the
+    the windows of the last third do (a growing oscillation or a quiet spell excluded). It
+    has not settled when the last third itself still drifts by more than the tolerance.
+    `scales` (by signal name) sets a least width for the tolerance, in the
     signal's unit (e.g. the top-drive speed, the radial clearance), so that a motion that
     barely moves is not held to a fraction of its own tiny range.
     """
