@@ -23,7 +23,11 @@ from drill_sim_ros.scenarios import load_scenario
 
 REPO = Path(__file__).resolve().parents[2]
 SCENARIO = "fig10a"
-RUN_SECONDS = 8.0               # wall time of the free-running node
+# the free-running node records until the file holds about 170 s of fig10a (41 kB per
+# simulated second at 100 Hz): long enough for the stick-slip to settle however fast the
+# machine runs it (8 s of wall time gave 117 s on a loaded machine, too short to settle)
+RECORDED_BYTES = 7_000_000
+RUN_DEADLINE = 90.0             # s of wall time at most
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 COMPARED = ("ssi", "stick_fraction", "bounce_fraction", "mean_rop", "contact_fraction",
             "bit_speed_min", "bit_speed_max", "quadrant_I", "quadrant_II", "quadrant_III",
@@ -34,7 +38,7 @@ COMPARED = ("ssi", "stick_fraction", "bounce_fraction", "mean_rop", "contact_fra
 
 @pytest.fixture(scope="module")
 def recording(tmp_path_factory) -> Path:
-    """sim_node in free run (fig10a, recording on) for RUN_SECONDS, stopped with SIGINT."""
+    """sim_node in free run (fig10a, recording on) until RECORDED_BYTES, stopped with SIGINT."""
     pytest.importorskip("rclpy")
     path = tmp_path_factory.mktemp("rec") / f"{SCENARIO}.mcap"
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
@@ -49,7 +53,10 @@ def recording(tmp_path_factory) -> Path:
         deadline = time.monotonic() + 60.0
         while not path.exists() and node.poll() is None and time.monotonic() < deadline:
             time.sleep(0.1)
-        time.sleep(RUN_SECONDS)
+        deadline = time.monotonic() + RUN_DEADLINE
+        while node.poll() is None and time.monotonic() < deadline and \
+                (not path.exists() or path.stat().st_size < RECORDED_BYTES):
+            time.sleep(0.2)
         node.send_signal(signal.SIGINT)
         out, _ = node.communicate(timeout=60.0)
     finally:
