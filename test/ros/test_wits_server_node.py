@@ -54,6 +54,9 @@ def test_records_carry_the_topics_values_in_either_unit_set(context):
     thread = threading.Thread(target=lambda: received.extend(reader.stream()), daemon=True)
     thread.start()
 
+    def records_after(start, kind):
+        return [r for r in received[start:] if f"&&\r\n{kind}01" in r]
+
     def spin_until(predicate, timeout=10.0):
         end = time.monotonic() + timeout
         while not predicate() and time.monotonic() < end:
@@ -65,7 +68,9 @@ def test_records_carry_the_topics_values_in_either_unit_set(context):
         assert spin_until(lambda: sum("&&\r\n0901" in r for r in received) >= 2)
         node.set_parameters([Parameter("units", value="field")])
         count = len(received)
-        assert spin_until(lambda: sum("&&\r\n0901" in r for r in received[count + 2:]) >= 1)
+        # two of each record after the switch: the last of each is surely in field units
+        assert spin_until(lambda: all(len(records_after(count, kind)) >= 2
+                                      for kind in ("01", "09")))
     finally:
         reader.close()
         executor.shutdown()
@@ -75,8 +80,8 @@ def test_records_carry_the_topics_values_in_either_unit_set(context):
     assert node.server.stats.bytes_ignored > 0                   # witskit's handshakes
     metric = {p.symbol_code: p.parsed_value for r in received[:count]
               for p in decoder.decode_frame(r, use_metric_units=True).data_points}
-    fps = {p.symbol_code: p.parsed_value for r in received[count + 2:]
-           for p in decoder.decode_frame(r).data_points}
+    fps = {p.symbol_code: p.parsed_value for kind in ("01", "09")
+           for p in decoder.decode_frame(records_after(count, kind)[-1]).data_points}
     ft, klbf, kftlbf = 0.3048, 4448.2216152605, 1355.8179483314004
     expected = {"0108": (1200.8, 1200.8 / ft), "0112": (30 - 1.1, (30 - 1.1) / ft),
                 "0114": (9.8, 98e3 / klbf), "0116": (4.5, 45e3 / klbf),
