@@ -30,6 +30,10 @@ TIMEOUT = 1.0                     # s, the rig's command_timeout (the controller
 RTF = 4.0
 SPEED_RATE, WOB_RATE = 5.0, 50e3  # the rig's default rate limits (rad/s^2, N/s)
 LATENCY = 0.6                     # wall s: console and check periods, DDS, the tick
+# to rest: the same, plus the probe and four processes starved on a loaded 2-core machine
+# (a clean-clone CI run once took 3.05 s to see the rig at rest after the controller's kill -9,
+# against 1.65 s allowed; the same test alone passed three times in three)
+REST_LATENCY = 2.5
 
 
 def tmux(*args):
@@ -116,12 +120,12 @@ class Watch:
 
     def seconds_to_rest(self, event) -> tuple[float | None, float]:
         """Do `event`, then the wall time until speed, block and WOB applied are 0, and the
-        allowance command_timeout + ramp time (at the real-time factor) + LATENCY."""
+        allowance command_timeout + ramp time (at the real-time factor) + REST_LATENCY."""
         theta, _, w0 = self.applied()
         ramp = max(theta / SPEED_RATE, w0 / WOB_RATE) / RTF
         event()
         took = self.until(lambda: not np.any(self.applied()), 10.0)
-        return took, TIMEOUT + ramp + LATENCY
+        return took, TIMEOUT + ramp + REST_LATENCY
 
     def close(self) -> None:
         self.executor.shutdown()
