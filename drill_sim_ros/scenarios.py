@@ -93,6 +93,16 @@ def natural_key(name: str) -> tuple:
                  for part in re.split(r"(\d+)", name))
 
 
+def config_files(subfolder: str) -> dict[str, Path]:
+    """Every YAML file of `subfolder` in the scenario folders, by name (lower case), the first
+    folder winning on a clash: the sweep presets (sweeps/) and telemetry layouts (telemetry/)."""
+    found: dict[str, Path] = {}
+    for d in scenario_dirs():
+        for path in sorted((d / subfolder).glob("*.yaml")):
+            found.setdefault(path.stem.lower(), path)
+    return found
+
+
 def preset_paths() -> dict[str, Path]:
     """Every preset file by name (lower case), the first directory winning on a clash."""
     found: dict[str, Path] = {}

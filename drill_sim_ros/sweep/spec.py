@@ -35,7 +35,8 @@ import yaml
 
 from ..model.params import FIELD_SPECS, SimParams, parse_assignment, parse_number
 from ..rig.controllers import make_controller
-from ..scenarios import Scenario, ScenarioError, load_scenario, read_yaml, scenario_dirs
+from ..scenarios import (Scenario, ScenarioError, config_files, load_scenario, read_yaml,
+                         scenario_dirs)
 from .axes import CONTROLLER, Axis, SpecError, axis_from_value
 
 SPEC_KEYS = {"title", "base", "set", "axes", "duration", "start", "settling", "sample_rate",
@@ -143,11 +144,8 @@ def sweep_dirs() -> list[Path]:
 
 
 def preset_specs() -> dict[str, Path]:
-    found: dict[str, Path] = {}
-    for d in sweep_dirs():
-        for path in sorted(d.glob("*.yaml")):
-            found.setdefault(path.stem.lower(), path)
-    return found
+    """Every sweep preset by name (the first folder wins on a clash)."""
+    return config_files("sweeps")
 
 
 def spec_path(name_or_path: str) -> Path:

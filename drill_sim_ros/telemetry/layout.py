@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..scenarios import ScenarioError, read_yaml, scenario_dirs
+from ..scenarios import ScenarioError, config_files, read_yaml
 from ..units import UNITS
 
 # reduced quantities a tool can send (telemetry.reducer computes them, SI), by dimension
@@ -118,18 +118,10 @@ class FrameLayout:
         raise KeyError(name)
 
 
-def layout_dirs() -> list[Path]:
-    """Where layouts are looked up: the telemetry/ folder of every config folder."""
-    return [d / "telemetry" for d in scenario_dirs() if (d / "telemetry").is_dir()]
-
-
 def layout_paths() -> dict[str, Path]:
-    """Every layout file by name (the first folder wins on a clash)."""
-    found: dict[str, Path] = {}
-    for d in layout_dirs():
-        for path in sorted(d.glob("*.yaml")):
-            found.setdefault(path.stem.lower(), path)
-    return found
+    """Every layout file of the config folders' telemetry/ by name (the first folder wins on a
+    clash)."""
+    return config_files("telemetry")
 
 
 def load_layout(name_or_path: str) -> FrameLayout:
