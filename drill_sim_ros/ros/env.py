@@ -159,12 +159,12 @@ def run_node(make_node, name: str, refused: tuple[type[BaseException], ...] = (V
     down cleanly (the node's close() first, if it has one). `--help` prints `usage`; a bad
     argument or a construction error of the `refused` kinds (and rclpy's name and parameter
     errors) is printed as `name: error: ...` with exit code 2. The node spins in a
-    SpareExecutor (ros/executor.py: rclpy's single-threaded executor without its redundant
-    wake-ups)."""
+    DirectExecutor (ros/executor.py: a single-threaded executor with one reused wait set that
+    calls callbacks directly)."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
 
-    from .executor import SpareExecutor
+    from .executor import DirectExecutor
     code = start_rclpy(name, usage or f"usage: {name} [--ros-args ...]", args)
     if code is not None:
         return code
@@ -172,7 +172,7 @@ def run_node(make_node, name: str, refused: tuple[type[BaseException], ...] = (V
     if node is None:
         rclpy.try_shutdown()
         return refuse(name, problem)
-    executor = SpareExecutor(context=node.context)
+    executor = DirectExecutor(context=node.context)
     try:
         rclpy.spin(node, executor)
     except (KeyboardInterrupt, ExternalShutdownException):

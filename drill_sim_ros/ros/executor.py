@@ -1,42 +1,211 @@
-"""The executor the nodes spin in: rclpy's SingleThreadedExecutor without its redundant
-wake-ups.
+"""The executor the nodes spin in: single-threaded, one reused wait set, callbacks called
+directly.
 
-rclpy's executor runs each callback inside a task that triggers the executor's guard
-condition twice (once the entity is taken, once its callback is done) so that a waiting
-thread rebuilds its wait set with the entity back in it. With one thread the spinning
-thread itself rebuilds the wait set before it waits again, so the trigger only costs a
-second wait-set rebuild per callback that finds nothing to do: 1.3-2.5 % of a core for
-sim_node's 100 Hz tick (docs/benchmarks.md, "sim_node"). `SpareExecutor` hands those tasks
-a guard whose trigger does nothing; everything else (callback groups and their limits, the
-guard that `wake()` and shutdown use, futures, the order callbacks run in) is rclpy's own.
-Should an rclpy release build its tasks differently, the override finds no guard to swap
-and the executor behaves exactly as rclpy's.
+rclpy's SingleThreadedExecutor spends most of an idle node's CPU in Python around the wait:
+each pass it builds the lists of entities, enters every handle through an ExitStack, creates
+and destroys an rcl wait set (and Fast DDS's behind it), makes a timer for the timeout, then
+wraps the one callback it runs in a Task whose coroutine triggers its guard condition twice,
+and reads the timer callback's signature with `inspect` on every call. For a bare node with a
+100 Hz timer that is 6-8 % of a core here (docs/benchmarks.md, "The executor").
+
+`DirectExecutor` keeps rclpy's contract and does the same work once:
+- one `_rclpy.WaitSet`, made again only when the number of entities changes, cleared and
+  filled each pass (rcl requires it); handles are entered for the wait and left after it;
+- every entity that is ready runs in the same pass: timers, subscriptions, guard conditions,
+  clients, services (rclpy's order within a node), then waitables (QoS events), each kind
+  in node order (rclpy runs one callback per `spin_once` and waitables first);
+- callback groups decide as in rclpy: an entity whose group's `can_execute` says no stays out
+  of the wait set (the command intake's `RateLimitedGroup`), and `beginning_execution` /
+  `ending_execution` bracket every callback;
+- a callback runs as a plain call; a coroutine callback runs until it first waits, then
+  continues as an rclpy Task, driven each pass like rclpy's, with its group held until it
+  ends; `create_task`, futures and `spin_until_future_complete` are rclpy's own.
+It takes rclpy's private `_take_subscription` / `_take_service` / `_take_client` /
+`_take_guard_condition` / `_take_waitable`, which return the work to run. Should an rclpy
+release lack them, `DirectExecutor` is rclpy's SingleThreadedExecutor unchanged.
 """
 
 from __future__ import annotations
 
-from rclpy.executors import SingleThreadedExecutor
+import inspect
+from collections.abc import Callable
+from functools import partial
+from typing import Any
+
+from rclpy.exceptions import InvalidHandle, TimerCancelledError
+from rclpy.executors import (ExternalShutdownException, SingleThreadedExecutor,
+                             TimeoutObject)
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.task import Task
+from rclpy.timer import TimerInfo
+
+from .entity_set import EntitySet
+
+TAKES = ("_take_subscription", "_take_service", "_take_client", "_take_guard_condition",
+         "_take_waitable", "_tasks", "_tasks_lock", "_guard", "_sigint_gc", "_context")
 
 
-class _SilentGuard:
-    """Stands in for the executor's guard condition inside callback tasks."""
+def timeout_nsec(timeout_sec: float | TimeoutObject | None) -> int:
+    """rclpy's timeout convention in ns: None or negative waits forever (-1), 0 polls."""
+    if isinstance(timeout_sec, TimeoutObject):
+        timeout_sec = timeout_sec.timeout
+    if timeout_sec is None or timeout_sec < 0:
+        return -1
+    return int(timeout_sec * 1e9)
 
-    def trigger(self) -> None:
-        pass
+
+async def _call(callback: Callable[[], Any]) -> None:
+    callback()
 
 
-SILENT_GUARD = _SilentGuard()
+async def _guarded(work: Callable[[], Any], group, entity) -> None:
+    try:
+        await work()
+    finally:
+        if group is not None:
+            group.ending_execution(entity)
 
 
-class SpareExecutor(SingleThreadedExecutor):
-    """A SingleThreadedExecutor whose callback tasks do not wake it again (module doc)."""
+class DirectExecutor(SingleThreadedExecutor):
+    """A single-threaded executor with one reused wait set and direct calls (module doc)."""
 
-    def _make_handler(self, *args, **kwargs):
-        guard = getattr(self, "_guard", None)
-        if guard is None:
-            return super()._make_handler(*args, **kwargs)
-        self._guard = SILENT_GUARD
+    def __init__(self, *, context=None) -> None:
+        super().__init__(context=context)
+        self._direct = all(hasattr(self, name) for name in TAKES)
+        self._wait_set = None
+        self._wait_sizes: tuple[int, ...] = ()
+        self._timer_kinds: dict[int, tuple[Any, str | None, bool]] = {}
+
+    def shutdown(self, timeout_sec: float | None = None) -> bool:
+        done = super().shutdown(timeout_sec)
+        if self._wait_set is not None:
+            self._wait_set.destroy_when_not_in_use()
+            self._wait_set = None
+        return done
+
+    def _spin_once_impl(self, timeout_sec=None, wait_condition=lambda: False) -> None:
+        if not self._direct:
+            return super()._spin_once_impl(timeout_sec, wait_condition)
+        if self._is_shutdown or wait_condition():
+            return
+        self._run_pending_tasks()
+        entities = EntitySet.gather(self, self.get_nodes())
+        ready = self._wait(entities, timeout_nsec(timeout_sec))
+        if ready is not None:
+            self._run_ready(entities, ready)
+
+    # waiting -----------------------------------------------------------------------------
+    def _wait(self, entities: EntitySet, wait_ns: int):
+        """Wait on the entities; their ready ones (EntitySet.ready's form) or None."""
+        entered = entities.enter()
         try:
-            return super()._make_handler(*args, **kwargs)
+            self._context.handle.__enter__()
+            try:
+                wait_set = self._wait_set_for(entities.sizes())
+                wait_set.clear_entities()
+                entities.add_to(wait_set)
+                wait_set.wait(wait_ns)
+                if self._is_shutdown:
+                    return None
+                if not self._context.ok():
+                    raise ExternalShutdownException()
+                return entities.ready(wait_set)
+            finally:
+                self._context.handle.__exit__(None, None, None)
         finally:
-            self._guard = guard
+            entities.leave(entered)
+
+    def _wait_set_for(self, sizes: tuple[int, ...]):
+        if self._wait_set is None or sizes != self._wait_sizes:
+            self._wait_set = _rclpy.WaitSet(*sizes, self._context.handle)
+            self._wait_sizes = sizes
+        return self._wait_set
+
+    # running -----------------------------------------------------------------------------
+    def _run_ready(self, entities: EntitySet, ready) -> None:
+        timers, subscriptions, guards, clients, services, waitables = ready
+        for tmr in timers:
+            if tmr.handle.is_timer_ready():
+                self._run(tmr, self._take_timer_directly)
+        for sub in subscriptions:
+            self._run(sub, self._take_subscription)
+        for gc in guards:
+            self._run(gc, self._take_guard_condition)
+        for client in clients:
+            self._run(client, self._take_client)
+        for srv in services:
+            self._run(srv, self._take_service)
+        for wt in waitables:
+            self._run(wt, self._take_waitable)
+
+    def _run(self, entity, take) -> None:
+        group = entity.callback_group
+        if group is not None and not group.beginning_execution(entity):
+            return
+        try:
+            work = take(entity)
+        except BaseException:
+            if group is not None:
+                group.ending_execution(entity)
+            raise
+        if work is None:
+            if group is not None:
+                group.ending_execution(entity)
+            return
+        coroutine = _guarded(work, group, entity)
+        try:
+            coroutine.send(None)
+        except StopIteration:
+            return
+        task = Task(coroutine, executor=self)   # it awaits: rclpy drives the rest
+        with self._tasks_lock:
+            self._tasks.append((task, entity, None))
+
+    def _run_pending_tasks(self) -> None:
+        with self._tasks_lock:
+            tasks = list(self._tasks)
+        if not tasks:
+            return
+        for task, _entity, _node in tasks:
+            if not task.executing() and not task.done():
+                task()
+                exception = task.exception()
+                if exception is not None:
+                    raise exception
+        with self._tasks_lock:
+            self._tasks = [t for t in self._tasks if not t[0].done() and not t[0].cancelled()]
+
+    def _take_timer_directly(self, tmr):
+        """rclpy's _take_timer without the per-call signature read: whether the callback
+        takes a TimerInfo is read once per callback object."""
+        try:
+            with tmr.handle:
+                info = tmr.handle.call_timer_with_info()
+        except (InvalidHandle, TimerCancelledError):   # destroyed or cancelled meanwhile
+            return None
+        callback = tmr.callback
+        if callback is None:
+            return None
+        argument, is_coroutine = self._timer_callback_kind(tmr, callback)
+        if argument is not None:
+            callback = partial(callback, **{argument: TimerInfo(
+                expected_call_time=info["expected_call_time"],
+                actual_call_time=info["actual_call_time"], clock_type=tmr.clock.clock_type)})
+        if is_coroutine:
+            return callback
+        return partial(_call, callback)
+
+    def _timer_callback_kind(self, tmr, callback) -> tuple[str | None, bool]:
+        """(the parameter annotated TimerInfo or None, whether it is a coroutine function),
+        read once per callback object (rclpy reads the signature on every call)."""
+        cached = self._timer_kinds.get(id(tmr))
+        if cached is not None and cached[0] is callback:
+            return cached[1], cached[2]
+        argument = None
+        for param in inspect.signature(callback).parameters.values():
+            if param.annotation == TimerInfo:
+                argument = param.name
+                break
+        is_coroutine = inspect.iscoroutinefunction(callback)
+        self._timer_kinds[id(tmr)] = (callback, argument, is_coroutine)
+        return argument, is_coroutine

@@ -13,7 +13,7 @@ per simulated second in % of one core, inclusive (with what it calls) and what i
 outside the parts listed under it. The executor's share is the main thread's CPU outside
 every callback. Each wrapper costs about 0.3 us a call (two clock reads), which is counted
 in the parts. With foxglove.enabled:=true a Foxglove client subscribed to every topic runs
-in a process of its own. The node spins in SpareExecutor as sim_node does
+in a process of its own. The node spins in DirectExecutor as sim_node does
 (--rclpy-executor: rclpy's SingleThreadedExecutor). --floor instead times bare rclpy nodes:
 an empty 100 Hz timer, and one publishing 14 CDR messages per tick, with either executor.
 Prints numbers; asserts nothing.
@@ -104,7 +104,7 @@ def run(seconds: float, overrides: dict[str, object], stock: bool = False
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.parameter import Parameter
 
-    from .executor import SpareExecutor
+    from .executor import DirectExecutor
     from .sim_node import SimNode
     parts = _parts()
     for part in parts:
@@ -114,7 +114,7 @@ def run(seconds: float, overrides: dict[str, object], stock: bool = False
     params = {"scenario": "fig12b", "status_line": False, "publish_clock": True, **overrides}
     node = SimNode(context=context, parameter_overrides=[Parameter(k, value=v)
                                                          for k, v in params.items()])
-    executor = (SingleThreadedExecutor if stock else SpareExecutor)(context=context)
+    executor = (SingleThreadedExecutor if stock else DirectExecutor)(context=context)
     executor.add_node(node)
     client = _foxglove_client(node)
     try:
@@ -190,7 +190,7 @@ def floor_share(seconds: float, messages: int, stock: bool) -> float:
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.serialization import serialize_message
 
-    from .executor import SpareExecutor
+    from .executor import DirectExecutor
     from .messages import QUIET_EVENTS, SENSOR_QOS
     context = rclpy.Context()
     rclpy.init(context=context)
@@ -199,7 +199,7 @@ def floor_share(seconds: float, messages: int, stock: bool) -> float:
     pubs = [node.create_publisher(TwistStamped, f"bench/floor_{i}", SENSOR_QOS,
                                   event_callbacks=QUIET_EVENTS) for i in range(messages)]
     node.create_timer(0.01, lambda: [p.publish(data) for p in pubs])
-    executor = (SingleThreadedExecutor if stock else SpareExecutor)(context=context)
+    executor = (SingleThreadedExecutor if stock else DirectExecutor)(context=context)
     executor.add_node(node)
     try:
         end = time.monotonic() + 1.0
@@ -216,11 +216,11 @@ def floor_share(seconds: float, messages: int, stock: bool) -> float:
 
 
 def floor_lines(seconds: float = 10.0) -> list[str]:
-    """The bare-node floors, rclpy's executor and SpareExecutor alternated."""
+    """The bare-node floors, rclpy's executor and DirectExecutor alternated."""
     lines = []
     for messages in (0, 14):
         shares = [(name, floor_share(seconds, messages, name == "rclpy"))
-                  for name in ("rclpy", "spare", "rclpy", "spare")]
+                  for name in ("rclpy", "direct", "rclpy", "direct")]
         what = "empty 100 Hz timer" if not messages else \
             f"100 Hz timer publishing {messages} x 100 CDR messages/s"
         lines.append(f"bare node, {what}: " + ", ".join(
@@ -268,7 +268,7 @@ def main(argv: list[str]) -> int:
     stock = "--rclpy-executor" in flags
     parts, cpu, sim = run(seconds, overrides, stock)
     print(f"sim_node split (fig12b, /clock on, {sim:.0f} s simulated, "
-          f"{'rclpy' if stock else 'Spare'}Executor, load average {load:.1f} -> "
+          f"{'rclpy SingleThreaded' if stock else 'Direct'}Executor, load average {load:.1f} -> "
           f"{os.getloadavg()[0]:.1f}; % of one core per simulated second)")
     print("\n".join(report(parts, cpu, sim)))
     return 0

@@ -1,5 +1,6 @@
 """Test harness: the sim_node and a probe node that records what it hears and publishes
-commands, spun in one executor (DDS confined to localhost by test/conftest.py)."""
+commands, spun in one DirectExecutor as sim_node spins (DDS confined to localhost by
+test/conftest.py)."""
 
 from __future__ import annotations
 
@@ -8,10 +9,10 @@ from collections import defaultdict
 
 import rclpy
 from geometry_msgs.msg import TwistStamped, WrenchStamped
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
+from drill_sim_ros.ros.executor import DirectExecutor
 from drill_sim_ros.ros.messages import (COMMAND_QOS, SENSOR_QOS, SENSOR_TOPICS, STATUS_QOS,
                                         STATUS_TOPICS)
 from drill_sim_ros.ros.sim_node import SimNode
@@ -63,7 +64,7 @@ class Rig:
         overrides = [Parameter(k, value=v) for k, v in params.items()]
         self.node = SimNode(context=context, parameter_overrides=overrides)
         self.probe = Probe(context)
-        self.executor = SingleThreadedExecutor(context=context)
+        self.executor = DirectExecutor(context=context)
         self.executor.add_node(self.node)
         self.executor.add_node(self.probe)
 
