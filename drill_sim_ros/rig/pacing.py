@@ -77,6 +77,11 @@ class Pacer:
         if steps > 0:
             self.stats.budget_limited += 1
 
+    def defer(self, steps: int) -> None:
+        """Owe `steps` to the next tick by choice (the tick stopped at a publish instant,
+        virtual_rig.ALIGN_SHARE): as `carry`, but not counted as a budget limit."""
+        self.owed += steps * self.dt
+
     def record_work(self, seconds: float) -> None:
         """How long the tick's work took (wall s): counts an overrun past the timer period."""
         if seconds > self.timer_period:

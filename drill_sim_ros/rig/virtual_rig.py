@@ -14,7 +14,12 @@ timing is tested with fake clocks.
   1 / publish_rate of simulated time, for at most BUDGET_SHARE of the timer period. Steps
   left over are carried to the next tick (the pacer's backlog bound still drops what is too
   old), so the node keeps answering services and parameters at any real-time factor and a
-  machine too slow for it runs as fast as it can, and says so (`compute_limited`).
+  machine too slow for it runs as fast as it can, and says so (`compute_limited`). A tick
+  that reaches a publish instant with only the timer's jitter still owed (under
+  ALIGN_SHARE of a tick, or nothing) publishes at once and leaves the rest to the next tick
+  (`Pacer.defer`):
+  at the default rates each tick is then one model segment and one sample, not two
+  segments around the sample.
 - Command age: a stamp is judged against the rig's clock: the system clock, or with
   `sim_time_commands` (use_sim_time:=true) the simulated time the rig stamps and publishes
   on /clock.
@@ -49,6 +54,9 @@ RAMP_SEGMENT = 1e-3          # s of simulated time between setpoint updates whil
 REFUSAL_REPORT_PERIOD = 1.0  # wall s between summaries of refused commands
 BEHIND_REPORT_PERIOD = 10.0  # wall s between reports of falling behind real time
 KEEPING_SHARE = 0.99         # an achieved factor at least this share of the target keeps it
+ALIGN_SHARE = 0.1            # a tick that reaches a publish instant with less than this share
+                             # of a tick (or of a publish period) still owed leaves it to the
+                             # next tick: one model segment per tick instead of two
 
 
 RIG_READING: dict[str, Any] = dict(bounce_keeps_rock_surface=True)
@@ -264,9 +272,11 @@ class VirtualRig(ParameterChanges):
     def _run(self, steps: int | None, deadline: float) -> int:
         """Step `steps` steps (None: until the deadline), publishing at every publish instant;
         stops at the wall-clock `deadline` after at least one segment. Returns steps done, or
-        `steps` itself when the model stopped (nothing is carried then)."""
+        `steps` itself when the model stopped (nothing is carried then) or the rest was
+        deferred to the next tick at a publish instant (module doc)."""
         dt = self.params.dt
         ramp_steps = max(1, round(RAMP_SEGMENT / dt))
+        align = self._align_steps()
         done = 0
         while steps is None or done < steps:
             if self._steps_to_publish <= 0:
@@ -286,9 +296,19 @@ class VirtualRig(ParameterChanges):
             if not result.ok:
                 self._report_failure(result.message)
                 return steps or done
+            if steps is not None and self._steps_to_publish <= 0 and 0 <= steps - done < align:
+                self._publish()
+                self._steps_to_publish += self.publish_steps
+                self.pacer.defer(steps - done)
+                return steps
             if self._monotonic() >= deadline:
                 break
         return done
+
+    def _align_steps(self) -> int:
+        """Steps a tick may leave to the next one at a publish instant (ALIGN_SHARE)."""
+        per_tick = self.settings.timer_period * self.settings.real_time_factor / self.params.dt
+        return int(ALIGN_SHARE * min(self.publish_steps, per_tick))
 
     def _publish(self) -> None:
         values = self.sim.latest_array().tolist()

@@ -74,6 +74,28 @@ def test_ticks_step_the_wall_time_at_the_factor_and_publish_on_schedule():
     assert stamps[0] == rig.epoch_ns and rig.epoch_ns == EPOCH + int(100.0 * 1e9)
 
 
+def test_a_jittery_timer_gets_one_segment_and_one_sample_per_tick():
+    """Ticks on a 10 ms schedule, each up to 0.5 ms late (as a timer is), owe 950-1050
+    steps: the tick stops at its publish instant and the jitter goes to the next tick, so
+    the model is called once a tick (twice without the alignment), each sample is published
+    in the tick that reaches it, samples keep their 10 ms schedule and the factor holds."""
+    rig, out, clock = make()
+    calls = []
+    advance = rig.sim.advance
+    rig.sim.advance = lambda n, *a, **k: calls.append(n) or advance(n, *a, **k)
+    lateness = np.random.default_rng(7).uniform(0.0, 5e-4, 300)
+    rig.tick()
+    start = clock.now
+    for k, late in enumerate(lateness, 1):
+        clock.now = start + 0.01 * k + late
+        rig.tick()
+        assert len(out.samples) == int(rig.sim_time * 100 + 1e-6) + 1
+    assert len(calls) <= 300 * 1.05
+    assert rig.sim_time == pytest.approx(clock.now - start, abs=1e-3)
+    assert np.allclose(np.diff([s for s, _ in out.samples]), 1e7)
+    assert rig.pacer.stats.budget_limited == 0 and not rig.compute_limited
+
+
 def slow_machine(rig, clock, seconds_per_1000_steps: float) -> None:
     """Stepping takes wall time on the fake clock."""
     advance = rig.sim.advance
