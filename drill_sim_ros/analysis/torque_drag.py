@@ -40,11 +40,13 @@ from ..model.well_path import WellPath, WellPathError
 
 @dataclass(frozen=True)
 class StringSection:
-    """A stretch of the string with one buoyed weight (N/m) and contact radius (m)."""
+    """A stretch of the string with one buoyed weight (N/m) and contact radius (m), and its
+    own friction factor (None: the one torque_and_drag is given)."""
 
     length: float
     weight: float
     radius: float
+    friction: float | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -73,11 +75,13 @@ def buoyed_weight(density: float, outer: float, inner: float, mud_density: float
     return density * tube_section(outer, inner).area * g * (1.0 - mud_density / density)
 
 
-def string_from_params(p: SimParams, mud_density: float) -> list[StringSection]:
+def string_from_params(p: SimParams, mud_density: float,
+                       collar_friction: float | None = None) -> list[StringSection]:
     """The paper's string in soft-string terms, bit first: the BHA (drill collars, L_c) and
-    the drill pipe (L_p), with the model's own density and diameters."""
+    the drill pipe (L_p), with the model's own density and diameters. collar_friction 0 is
+    the BHA as the N-element model has it, without wall contact."""
     return [StringSection(p.L_c, buoyed_weight(p.rho, p.D_c1, p.D_c2, mud_density, p.g),
-                          p.D_c1 / 2.0),
+                          p.D_c1 / 2.0, collar_friction),
             StringSection(p.L_p, buoyed_weight(p.rho, p.D_p1, p.D_p2, mud_density, p.g),
                           p.D_p1 / 2.0)]
 
@@ -94,7 +98,7 @@ def torque_and_drag(well: WellPath, md_bit: float, string: Sequence[StringSectio
                          "a direction")
     if not (friction >= 0.0 and step > 0.0):
         raise ValueError(f"friction {friction} must be >= 0 and step {step} m > 0")
-    md, weight, radius = _nodes(md_bit, string, step)
+    md, weight, radius, mu = _nodes(md_bit, string, step, friction)
     if md[0] < well.md_range[0] - 1e-9:
         raise WellPathError(f"the string reaches above the survey: top at {md[0]:g} m, the "
                             f"survey starts at {well.md_range[0]:g} m")
@@ -103,8 +107,8 @@ def torque_and_drag(well: WellPath, md_bit: float, string: Sequence[StringSectio
     cos_inc, turn2, cross, low2 = _segment_geometry(well.at(np.maximum(md, well.md_range[0]))
                                                     .tangent)
     v = np.hypot(axial_speed, rotary_speed * radius)
-    drag = (friction * axial_speed / v).tolist()
-    twist = (friction * rotary_speed * radius ** 2 / v).tolist()
+    drag = (mu * axial_speed / v).tolist()
+    twist = (mu * rotary_speed * radius ** 2 / v).tolist()
     n = len(md) - 1
     tension, torque, normal = np.empty(n + 1), np.empty(n + 1), np.empty(n)
     f_bottom, m_bottom = -float(wob), float(bit_torque)
@@ -140,24 +144,26 @@ def _segment_geometry(t: np.ndarray) -> tuple[np.ndarray, ...]:
             np.einsum("ij,ij->i", low, low))
 
 
-def _nodes(md_bit: float, string: Sequence[StringSection], step: float
-           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Node depths (top first) and each segment's weight and radius."""
+def _nodes(md_bit: float, string: Sequence[StringSection], step: float, friction: float
+           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Node depths (top first) and each segment's weight, radius and friction factor."""
     if not string:
         raise ValueError("the string has no sections")
-    depths, weights, radii = [np.array([md_bit])], [], []
+    depths, columns = [np.array([md_bit])], ([], [], [])
     bottom = md_bit
     for s in string:
-        if not (s.length > 0.0 and math.isfinite(s.weight) and s.radius > 0.0):
+        mu = friction if s.friction is None else s.friction
+        if not (s.length > 0.0 and math.isfinite(s.weight) and s.radius > 0.0 and mu >= 0.0):
             raise ValueError(f"string section {s}: length and radius must be > 0, the "
-                             "weight finite")
+                             "weight finite, the friction factor >= 0")
         count = max(1, math.ceil(s.length / step - 1e-9))
         depths.append(np.linspace(bottom, bottom - s.length, count + 1)[1:])
-        weights.append(np.full(count, s.weight))
-        radii.append(np.full(count, s.radius))
+        for column, value in zip(columns, (s.weight, s.radius, mu)):
+            column.append(np.full(count, value))
         bottom -= s.length
     md = np.concatenate(depths)[::-1]
-    return md, np.concatenate(weights)[::-1], np.concatenate(radii)[::-1]
+    weight, radius, mu = (np.concatenate(c)[::-1] for c in columns)
+    return md, weight, radius, mu
 
 
 def rotating_on_bottom(p: SimParams, well: WellPath, step: float = 1.0) -> TorqueDragProfile:
@@ -167,6 +173,18 @@ def rotating_on_bottom(p: SimParams, well: WellPath, step: float = 1.0) -> Torqu
     t_b, w_b, _ = steady_bit_loads(p, p.theta, p.v0, p.w0)
     return torque_and_drag(well, p.L_c + p.L_p, string_from_params(p, well.mud_density), w_b,
                            t_b, p.mu_r, axial_speed=p.v0, rotary_speed=p.theta, step=step)
+
+
+def sliding_off_bottom(p: SimParams, well: WellPath, axial_speed: float, *,
+                       collar_friction: float | None = None, step: float = 1.0
+                       ) -> TorqueDragProfile:
+    """Hook load of the paper's string sliding without rotation, off bottom (no WOB, no bit
+    torque), the bit at md L_c + L_p: picking up (axial_speed < 0, out of the hole) or
+    slacking off (> 0); all the friction mu_r N is drag. collar_friction as in
+    string_from_params."""
+    return torque_and_drag(well, p.L_c + p.L_p,
+                           string_from_params(p, well.mud_density, collar_friction), 0.0, 0.0,
+                           p.mu_r, axial_speed=axial_speed, rotary_speed=0.0, step=step)
 
 
 def depth_table(p: SimParams, well: WellPath, step: float = 1.0) -> list[str]:

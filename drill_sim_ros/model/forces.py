@@ -61,6 +61,35 @@ def wall_contact_at(x1, y1, vx1, vy1, w1, clearance, p):
 
 
 @kernel_jit
+def wall_contact_dragged(x1, y1, vx1, vy1, w1, vz1, clearance, p):
+    """`wall_contact_at` with the friction along the pipe as well (SimParams.axial_drag):
+    Coulomb friction mu_r f(s) F_n opposes the contact point's whole slip velocity, its
+    tangential v_r (Eq. 8) and axial vz1 together, s = sqrt(v_r^2 + vz1^2), with Eq. 9's
+    shape f. Returns wall_contact_at's six values, F_t the tangential part, then the axial
+    friction force on the pipe F_z (N, +z into the hole). With vz1 = 0 it is Eq. 9."""
+    beta = math.sqrt(x1 * x1 + y1 * y1)
+    delta = beta - clearance
+    if delta <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, delta, 0.0
+    inv_beta = 1.0 / beta
+    cos_psi = x1 * inv_beta
+    sin_psi = y1 * inv_beta
+    v_n = vx1 * cos_psi + vy1 * sin_psi                                  # Eq. 7
+    f_n = p[P_KP] * delta + p[P_CP] * v_n                                # Eq. 6
+    if f_n < 0.0:
+        f_n = 0.0
+    v_r = -vx1 * sin_psi + vy1 * cos_psi + p[P_PIPE_RADIUS] * w1                 # Eq. 8
+    slip = math.sqrt(v_r * v_r + vz1 * vz1)
+    per_slip = 0.0
+    if slip > 0.0:
+        per_slip = p[P_MUR] * regularized_friction(slip, p[P_FSCALE]) * f_n / slip
+    f_t = per_slip * v_r
+    f1x = -f_n * cos_psi + f_t * sin_psi                                 # Eq. 10
+    f1y = -f_n * sin_psi - f_t * cos_psi
+    return f1x, f1y, f_t * p[P_PIPE_RADIUS], f_n, f_t, delta, -per_slip * vz1
+
+
+@kernel_jit
 def cutting_bit(d, w2, vz2, f_app, t_app, p):
     """Bit-rock interaction of Sec. 3.2 (Eqs. 14-16) with the five modes of docs/model.md.
 

@@ -109,6 +109,10 @@ class SimParams:
     lumped: bool = _p(False, "", "Disk 1 and Disk 2 as one body (Cases I, III: Eqs. 17, 20)")
     lateral: bool = _p(True, "", "lateral DOFs x1, y1 of Disk 1 and wall contact (Eq. 2)")
     axial: bool = _p(True, "", "axial DOFs z1, z2 (off in Cases I and II)")
+    axial_drag: bool = _p(False, "", "elements > 1: wall friction along the pipe as well as "
+                          "around it, Coulomb friction against the contact point's whole slip "
+                          "(rotation and axial sliding), as soft-string torque and drag has "
+                          "it; false: around the pipe only, as Eqs. 8-11 (docs/model.md)")
     gravity: bool = _p(True, "", "gravity m1 g and buoyancy F_u on Disk 1 (off in Sec. 4, "
                        "on in Sec. 5)")
     bit_law: str = _p("cutting", "", "bit-rock law: 'cutting' (Eqs. 12-16, five modes) or "
@@ -220,6 +224,9 @@ def validation_errors(p: SimParams) -> Iterator[str]:
     if p.elements > 1 and p.lumped:
         yield (f"elements = {p.elements} needs pipe elements, but lumped = true (Cases I, III) "
                "has none: set lumped = false or elements = 1")
+    if p.axial_drag and p.elements == 1:
+        yield ("axial_drag needs elements > 1: the paper's Disk 1 (Eq. 2) has wall friction "
+               "around the pipe only")
     ratio = p.string_dt / p.dt
     if p.string_dt > 0.0 and abs(ratio - round(ratio)) > 1e-9 * ratio:
         yield (f"string_dt = {p.string_dt} s must be a whole multiple of dt = {p.dt} s "

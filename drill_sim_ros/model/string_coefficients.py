@@ -159,6 +159,7 @@ def string_coefficients(p: SimParams, inclination: np.ndarray | None = None,
     sp[S.SP_INV_J_BHA] = rows.get("inv_J_bha", 1.0 / rows["J_bha"])
     sp[S.SP_INV_M_BHA] = rows.get("inv_m_bha", 1.0 / rows["m_bha"])
     sp[S.SP_CT_BHA], sp[S.SP_CA_BHA] = rows["c_t_bha"], rows["c_a_bha"]
+    sp[S.SP_DRAG] = 1.0 if p.axial_drag else 0.0
     return StringCoefficients(kp, sp, coef, stable, stiffest)
 
 

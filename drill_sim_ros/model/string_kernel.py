@@ -20,7 +20,8 @@ from .layout import (BIT_LAW_SWITCH, INTEGRATOR_EULER, M_KLAST, P_AXIAL, P_BITLA
                      P_INTEG, P_KEEPSURF, P_LATERAL, P_TOPDRIVE, STATUS_NON_FINITE,
                      STATUS_OK, STATUS_OUTSIDE_HOLE, STATUS_SPEED_LIMIT, TOP_DRIVE_PI)
 from .string_layout import (C_KA, C_KT, E_PHI, E_VX, E_VY, E_VZ, E_W, E_X, E_Y, E_Z,
-                            SP_CA_BHA, SP_CT_BHA, SP_DT, SP_INV_J_BHA, SP_INV_M_BHA, SP_SUB)
+                            SP_CA_BHA, SP_CT_BHA, SP_DRAG, SP_DT, SP_INV_J_BHA, SP_INV_M_BHA,
+                            SP_SUB)
 from .string_step import HEALTH_NON_FINITE, HEALTH_OK, HEALTH_OUTSIDE, elements_step
 
 Holds = namedtuple("Holds", ("hold_rot", "hold_axial"))
@@ -104,6 +105,7 @@ def string_advance(s, el, coef, loads, trig, sp, p, theta_in, v0_in, w0_in, n_st
     dt_s = sp[SP_DT]
     euler = p[P_INTEG] == INTEGRATOR_EULER
     lateral, axial = p[P_LATERAL] != 0.0, p[P_AXIAL] != 0.0
+    drag = sp[SP_DRAG] != 0.0
     cutting = p[P_BITLAW] != BIT_LAW_SWITCH
     keep = p[P_KEEPSURF] != 0.0
     dt = p[P_DT]
@@ -124,7 +126,7 @@ def string_advance(s, el, coef, loads, trig, sp, p, theta_in, v0_in, w0_in, n_st
         b = n - 1
         phi_b, z_b = el[E_PHI, b], el[E_Z, b]
         top = elements_step(el, coef, loads, trig, n, q[5], q[4], q[12], q[13], dt_s, euler,
-                            lateral, axial, done == n_steps - 1, p)
+                            lateral, axial, drag, done == n_steps - 1, p)
         health = top[0]
         ub_phi = (el[E_PHI, b] - phi_b) / dt_s          # the bottom element's step rate
         ub_z = (el[E_Z, b] - z_b) / dt_s
@@ -179,7 +181,7 @@ def string_sample_now(s, el, coef, loads, trig, sp, p, theta, v0, w0, ring_z, ri
     sync_trig(trig, el)
     top = elements_step(scratch, coef, loads, trig, n, q[5], q[4], q[12], q[13], sp[SP_DT],
                         p[P_INTEG] == INTEGRATOR_EULER, p[P_LATERAL] != 0.0,
-                        p[P_AXIAL] != 0.0, True, p)
+                        p[P_AXIAL] != 0.0, sp[SP_DRAG] != 0.0, True, p)
     f = bha_forces(q, theta, w0, el[E_PHI, n - 1], el[E_Z, n - 1], coef[C_KT, n],
                    coef[C_KA, n], ring_z, ring_t, meta[M_KLAST], sp, top, p)
     write_sample(out, q, f, theta, v0, w0)

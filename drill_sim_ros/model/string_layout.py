@@ -42,8 +42,9 @@ STRING_PARAM_FIELDS = (
     "string_dt",        # s
     "inv_J_bha", "inv_m_bha",     # 1/(kg m^2), 1/kg
     "c_t_bha", "c_a_bha",         # N m s/rad, N s/m: damping of the BHA
+    "axial_drag",       # 1: wall friction along the pipe too (SimParams.axial_drag), else 0
 )
-(SP_SUB, SP_DT, SP_INV_J_BHA, SP_INV_M_BHA, SP_CT_BHA, SP_CA_BHA) = range(
+(SP_SUB, SP_DT, SP_INV_J_BHA, SP_INV_M_BHA, SP_CT_BHA, SP_CA_BHA, SP_DRAG) = range(
     len(STRING_PARAM_FIELDS))
 N_STRING_PARAMS = len(STRING_PARAM_FIELDS)
 

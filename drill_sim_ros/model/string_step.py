@@ -12,7 +12,7 @@ at the start of the step, as in Appendix B. Nothing allocates or raises.
 import math
 
 from ._jit import kernel_jit
-from .forces import wall_contact_at
+from .forces import wall_contact_at, wall_contact_dragged
 from .layout import P_E, P_MAX_ANGULAR, P_MAX_LINEAR, P_MAXPEN
 from .string_layout import (C_CA, C_CB, C_CLEAR, C_CT, C_FAX, C_FLAT, C_INV_J, C_INV_M, C_KA,
                             C_KB0, C_KB1, C_KB2, C_KT, E_PHI, E_VX, E_VY, E_VZ, E_W, E_X, E_Y,
@@ -80,14 +80,15 @@ def rotate(c, s, d):
 
 @kernel_jit
 def elements_step(el, coef, loads, trig, n, phi_bha, z_bha, phi_t, z_t, dt, euler, lateral,
-                  axial, write_loads, p):
+                  axial, drag, write_loads, p):
     """Advance the n elements (rows string_layout.E_*) by dt against the old BHA angle and
     depth (phi_bha, z_bha) and the top drive (phi_t, z_t).
 
     Returns (health code, then for the bottom element at the old state: F_n, F_t, F1x, F1y,
     T1, penetration, psi_dot; then the torque k_t0 (phi_t - phi_0) the top spring puts on
     the string and its tension k_a0 (z_0 - z_t), the hook load). With write_loads,
-    per-element loads go to `loads`.
+    per-element loads go to `loads`. With drag (and lateral), the wall friction acts along
+    the pipe too (forces.wall_contact_dragged, SimParams.axial_drag).
     trig holds cos and sin of every element's angle (rows 0, 1; see rotate), or has no
     columns: then math.cos and math.sin of the angle (N = 1, Eq. 2's arithmetic).
     """
@@ -112,9 +113,12 @@ def elements_step(el, coef, loads, trig, n, phi_bha, z_bha, phi_t, z_t, dt, eule
         phi_dn = phi_bha if last else phi[i + 1]
         z_dn = z_bha if last else z[i + 1]
         kt_up, kt_dn = coef[C_KT, i], coef[C_KT, i + 1]
-        f1x = f1y = t1 = f_n = f_t = 0.0
+        f1x = f1y = t1 = f_n = f_t = f_z = 0.0
         delta = -coef[C_CLEAR, i]
-        if lateral:
+        if lateral and drag:
+            f1x, f1y, t1, f_n, f_t, delta, f_z = wall_contact_dragged(
+                xi, yi, vxi, vyi, wi, vzi, coef[C_CLEAR, i], p)
+        elif lateral:
             f1x, f1y, t1, f_n, f_t, delta = wall_contact_at(xi, yi, vxi, vyi, wi,
                                                             coef[C_CLEAR, i], p)
         aphi = (-coef[C_CT, i] * wi - (kt_up * (phii - phi_up) + kt_dn * (phii - phi_dn))
@@ -123,7 +127,7 @@ def elements_step(el, coef, loads, trig, n, phi_bha, z_bha, phi_t, z_t, dt, eule
         if axial:
             ka_up, ka_dn = coef[C_KA, i], coef[C_KA, i + 1]
             az = (-coef[C_CA, i] * vzi - (ka_up * (zi - z_up) + ka_dn * (zi - z_dn))
-                  + coef[C_FAX, i]) * coef[C_INV_M, i]
+                  + coef[C_FAX, i] + f_z) * coef[C_INV_M, i]
         ax = ay = 0.0
         if lateral:
             spin = e * wi * wi

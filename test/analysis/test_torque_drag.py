@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from drill_sim_ros.analysis.torque_drag import (StringSection, buoyed_weight,
-                                                rotating_on_bottom, string_from_params,
-                                                torque_and_drag)
+                                                rotating_on_bottom, sliding_off_bottom,
+                                                string_from_params, torque_and_drag)
 from drill_sim_ros.model.well_input import well_from_mapping
 from drill_sim_ros.model.well_path import WellPathError
 from drill_sim_ros.scenarios import load_scenario
@@ -36,6 +36,26 @@ def test_vertical_well_hook_load_is_the_buoyed_weight_less_wob_and_no_friction_t
     assert prof.surface_torque == pytest.approx(3e3, rel=1e-12)
     np.testing.assert_allclose(prof.tension, W * (3000 - prof.md) - 45e3, atol=1e-6)
     assert np.all(prof.normal_force < 1e-9)
+
+
+def test_a_section_with_its_own_friction_factor_drags_by_it():
+    w = well([[0, 90], [3000, 90]])
+    string = [StringSection(200.0, 1000.0, 0.076, friction=0.0), StringSection(2800.0, W, R_PIPE)]
+    slide = torque_and_drag(w, 3000.0, string, 0.0, 0.0, MU, axial_speed=-0.5, rotary_speed=0.0)
+    assert slide.hook_load == pytest.approx(MU * W * 2800, rel=1e-12)   # the collars: none
+    with pytest.raises(ValueError, match="friction factor >= 0"):
+        torque_and_drag(w, 3000.0, [StringSection(3000.0, W, R_PIPE, friction=-0.1)], 0.0,
+                        0.0, MU, axial_speed=-0.5, rotary_speed=0.0)
+
+
+def test_sliding_off_bottom_picks_up_heavier_than_it_slacks_off():
+    scenario = load_scenario("field_3km")
+    p = scenario.params
+    up = sliding_off_bottom(p, scenario.well, -0.3)
+    down = sliding_off_bottom(p, scenario.well, 0.3)
+    bare = sliding_off_bottom(p, scenario.well, -0.3, collar_friction=0.0)
+    assert down.hook_load < bare.hook_load < up.hook_load
+    assert up.tension[-1] == 0.0 and up.torque[0] == 0.0        # off bottom, not turning
 
 
 def test_a_bha_below_the_pipe_adds_its_own_weight():

@@ -12,7 +12,7 @@ import pytest
 from drill_sim_ros.model import coefficients
 from drill_sim_ros.model import layout as L
 from drill_sim_ros.model.forces import (cutting_bit, regularized_friction, switch_friction_bit,
-                                        wall_contact)
+                                        wall_contact, wall_contact_at, wall_contact_dragged)
 from drill_sim_ros.model.params import SimParams
 
 REL = 1e-9
@@ -31,6 +31,41 @@ def g9(u):
 
 CLEAR = (0.216 - 0.127) / 2          # Eq. 1, Table 1
 R_PIPE = 0.127 / 2
+
+
+# --- friction along the pipe (SimParams.axial_drag) -------------------------------------------
+
+def test_dragged_contact_without_axial_slip_is_eqs_4_to_11():
+    p = vec(mu_r=0.4)
+    x, y = 0.8 * (CLEAR + 2e-4), -0.6 * (CLEAR + 2e-4)
+    for w1 in (10.0, -3.0, 0.0):
+        plain = wall_contact_at(x, y, 0.3, -0.2, w1, CLEAR, p)
+        dragged = wall_contact_dragged(x, y, 0.3, -0.2, w1, 0.0, CLEAR, p)
+        assert dragged[:6] == pytest.approx(plain, rel=1e-12, abs=1e-9)
+        assert dragged[6] == 0.0
+
+
+@pytest.mark.parametrize("vz", [0.05, -0.3, 2.0])
+def test_dragged_contact_splits_one_coulomb_force_along_the_slip(vz):
+    """|(F_t, F_z)| = mu_r g9(s / chi) F_n with s the whole slip speed, F_z against vz,
+    F_t along v_r; pure axial sliding puts it all into drag."""
+    p = vec(mu_r=0.3)
+    y = -(CLEAR + 1e-3)                                    # on the low side, psi = -pi / 2
+    sliding = wall_contact_dragged(0.0, y, 0.0, 0.0, 0.0, vz, CLEAR, p)
+    f_n = sliding[3]
+    assert f_n == pytest.approx(1e8 * 1e-3, rel=REL)
+    assert sliding[4] == 0.0 and sliding[2] == 0.0        # no torque without rotation
+    assert sliding[6] == pytest.approx(-math.copysign(0.3 * g9(abs(vz) / 0.5) * f_n, vz),
+                                       rel=REL)
+    w1 = 4.0                                              # v_r = r w1 beside the axial slip
+    v_r = R_PIPE * w1
+    both = wall_contact_dragged(0.0, y, 0.0, 0.0, w1, vz, CLEAR, p)
+    slip = math.hypot(v_r, vz)
+    total = 0.3 * g9(slip / 0.5) * f_n
+    assert math.hypot(both[4], both[6]) == pytest.approx(total, rel=REL)
+    assert both[4] / total == pytest.approx(v_r / slip, rel=REL)
+    assert both[6] / total == pytest.approx(-vz / slip, rel=REL)
+    assert both[2] == pytest.approx(both[4] * R_PIPE, rel=REL)
 
 
 @pytest.mark.parametrize("beta", [0.0, 0.3 * CLEAR, 0.999 * CLEAR])

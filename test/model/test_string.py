@@ -176,3 +176,49 @@ def test_the_hook_load_closes_the_axial_balance_of_a_string_along_a_well():
     assert weight == pytest.approx(357.8e3, rel=0.01)   # 227.1 N/m over TVD 1000 + 573 m
     assert bit_load > 10e3
     assert hook == pytest.approx(weight + p.w0 - bit_load, abs=1.0e3)
+
+
+def pick_up_and_slack_off(axial_drag: bool, speed: float = 0.3) -> tuple[float, float, float]:
+    """field_3km with 10 elements, not turning and off bottom: 10 s pulling out at `speed`
+    (m/s), then 8 s running in; (mean hook load of each second half, mean of the elements'
+    summed wall normal force over both) in N."""
+    from drill_sim_ros.model import layout
+    from drill_sim_ros.scenarios import load_scenario
+    scenario = load_scenario("field_3km")
+    p = scenario.params.replace(elements=10, theta=0.0, w0=0.0, v0=-speed,
+                                axial_drag=axial_drag)
+    sim = Simulator(p, well=scenario.well)
+    hook, normal = [], []
+    for v0, seconds in ((-speed, 10.0), (speed, 8.0)):
+        sim.set_inputs(v0=v0)
+        steps, every = round(seconds / p.dt / 10), 100
+        loads = []
+        for chunk in range(10):
+            trace = np.zeros((steps // every + 1, layout.N_SAMPLE))
+            assert sim.advance(steps, trace, every).ok
+            if chunk >= 5:
+                loads.append(trace[:sim.last_trace_rows,
+                                   layout.SAMPLE_FIELDS.index("hook_load")].mean())
+                normal.append(sim.element_loads()["F_n"].sum())
+        hook.append(float(np.mean(loads)))
+    return hook[0], hook[1], float(np.mean(normal))
+
+
+def test_axial_drag_opens_the_hook_load_between_pulling_out_and_running_in():
+    """Without rotation all wall friction is drag: picking up carries mu_r g9(v / chi) times
+    the wall's normal force more than the string's weight, slacking off as much less
+    (measured: 201.5 kN apart against 2 x 0.293 x 334.5 = 196.0 kN at 100 elements,
+    0.5 kN without axial_drag, the axial damping)."""
+    from drill_sim_ros.model.forces import regularized_friction
+    up, down, normal = pick_up_and_slack_off(True)
+    mu_eff = 0.3 * regularized_friction(0.3, 1.0 / 0.5)
+    assert up - down == pytest.approx(2.0 * mu_eff * normal, rel=0.05)
+    up_off, down_off, _ = pick_up_and_slack_off(False)
+    assert abs(up_off - down_off) < 0.01 * (up - down)
+    assert down < down_off < up_off < up
+
+
+def test_axial_drag_is_refused_on_the_papers_one_lump():
+    with pytest.raises(ValueError, match="axial_drag needs elements > 1"):
+        SimParams(axial_drag=True)
+    assert SimParams(axial_drag=True, elements=2).axial_drag
