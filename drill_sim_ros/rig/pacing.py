@@ -78,8 +78,8 @@ class Pacer:
             self.stats.budget_limited += 1
 
     def defer(self, steps: int) -> None:
-        """Owe `steps` to the next tick by choice (the tick stopped at a publish instant,
-        virtual_rig.ALIGN_SHARE): as `carry`, but not counted as a budget limit."""
+        """Owe `steps` to the next tick by choice, to end a tick at a publish instant
+        (aligned_steps): as `carry`, but not a budget limit."""
         self.owed += steps * self.dt
 
     def record_work(self, seconds: float) -> None:
@@ -91,3 +91,17 @@ class Pacer:
         """Forget the wall time while paused, so resuming owes nothing."""
         self._last_wall = None
         self.owed = 0.0
+
+
+def aligned_steps(steps: int, to_instant: int, period: int, per_tick: float) -> int:
+    """Steps a tick that owes `steps` runs so that it ends at a publish instant: up to the
+    last instant it reaches, where instants come `to_instant` steps from now (<= 0: one is
+    due now) and every `period` steps after; the rest (less than a period) is left to the
+    next tick. Unchanged when a tick of `per_tick` steps spans less than a period (a tick
+    would often reach no instant) or when it reaches none."""
+    if steps <= 0 or period > per_tick:
+        return steps
+    first = to_instant if to_instant > 0 else to_instant + period
+    if steps < first:
+        return steps
+    return first + (steps - first) // period * period

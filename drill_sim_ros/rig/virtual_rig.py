@@ -14,12 +14,14 @@ timing is tested with fake clocks.
   1 / publish_rate of simulated time, for at most BUDGET_SHARE of the timer period. Steps
   left over are carried to the next tick (the pacer's backlog bound still drops what is too
   old), so the node keeps answering services and parameters at any real-time factor and a
-  machine too slow for it runs as fast as it can, and says so (`compute_limited`). A tick
-  that reaches a publish instant with only the timer's jitter still owed (under
-  ALIGN_SHARE of a tick, or nothing) publishes at once and leaves the rest to the next tick
-  (`Pacer.defer`):
-  at the default rates each tick is then one model segment and one sample, not two
-  segments around the sample.
+  machine too slow for it runs as fast as it can, and says so (`compute_limited`). When a
+  tick spans at least one publish period, it runs up to the last publish instant it
+  reaches and leaves the rest, less than a period, to the next tick
+  (`pacing.aligned_steps`, `Pacer.defer`); the sample at its end is published at once. At
+  the default rates each tick is then one model segment and one sample instead of two
+  segments around the sample; simulated time trails the wall by that rest (under one
+  publish period), and a sample is as old when published as it was before, when the tick
+  ran past it.
 - Command age: a stamp is judged against the rig's clock: the system clock, or with
   `sim_time_commands` (use_sim_time:=true) the simulated time the rig stamps and publishes
   on /clock.
@@ -45,7 +47,7 @@ from .flags import FlagTracker, Flags
 from .io import RateWindow, RigEvent, RigOutput
 from .lockstep import LockstepTrigger, lockstep_problem
 from .parameter_changes import ParameterChanges
-from .pacing import Pacer
+from .pacing import Pacer, aligned_steps
 from .settings import RigSettings
 from .string_profile import StringProfile
 
@@ -54,9 +56,6 @@ RAMP_SEGMENT = 1e-3          # s of simulated time between setpoint updates whil
 REFUSAL_REPORT_PERIOD = 1.0  # wall s between summaries of refused commands
 BEHIND_REPORT_PERIOD = 10.0  # wall s between reports of falling behind real time
 KEEPING_SHARE = 0.99         # an achieved factor at least this share of the target keeps it
-ALIGN_SHARE = 0.1            # a tick that reaches a publish instant with less than this share
-                             # of a tick (or of a publish period) still owed leaves it to the
-                             # next tick: one model segment per tick instead of two
 
 
 RIG_READING: dict[str, Any] = dict(bounce_keeps_rock_surface=True)
@@ -113,6 +112,7 @@ class VirtualRig(ParameterChanges):
         self._steps_to_publish = self._first_publish_countdown()
         self._lockstep_carry = 0             # steps a lockstep period ran beyond its own
         self._sim_before_reset = 0.0
+        self._last_sample_ns = -1
         self._failure_reported = False
         self._last_flags: Flags | None = None
         self._last_flags_time = -math.inf
@@ -249,7 +249,7 @@ class VirtualRig(ParameterChanges):
         steps = self.pacer.steps_for_tick(start)
         deadline = start + BUDGET_SHARE * self.settings.timer_period
         if self.settings.real_time_factor > 0:
-            steps = self._capped(steps)
+            steps = self._capped(self._aligned(steps))
             self.pacer.carry(steps - self._run(steps, deadline))
         else:
             self._run(self.steps_left(), deadline)
@@ -269,14 +269,22 @@ class VirtualRig(ParameterChanges):
                         "safe state (top drive and WOB ramp to 0, block stopped)")
             self._restore_drive()
 
+    def _aligned(self, steps: int) -> int:
+        """The tick's `steps` up to its last publish instant (module doc); the rest is owed
+        to the next tick."""
+        per_tick = round(self.settings.timer_period * self.settings.real_time_factor
+                         / self.params.dt)
+        moved = aligned_steps(steps, self._steps_to_publish, self.publish_steps, per_tick)
+        self.pacer.defer(steps - moved)
+        return moved
+
     def _run(self, steps: int | None, deadline: float) -> int:
-        """Step `steps` steps (None: until the deadline), publishing at every publish instant;
-        stops at the wall-clock `deadline` after at least one segment. Returns steps done, or
-        `steps` itself when the model stopped (nothing is carried then) or the rest was
-        deferred to the next tick at a publish instant (module doc)."""
+        """Step `steps` steps (None: until the deadline), publishing at every publish instant
+        (one reached at the end at once); stops at the wall-clock `deadline` after at least
+        one segment. Returns steps done, or `steps` itself when the model stopped (nothing is
+        carried then)."""
         dt = self.params.dt
         ramp_steps = max(1, round(RAMP_SEGMENT / dt))
-        align = self._align_steps()
         done = 0
         while steps is None or done < steps:
             if self._steps_to_publish <= 0:
@@ -296,23 +304,17 @@ class VirtualRig(ParameterChanges):
             if not result.ok:
                 self._report_failure(result.message)
                 return steps or done
-            if steps is not None and self._steps_to_publish <= 0 and 0 <= steps - done < align:
+            if steps is not None and done >= steps and self._steps_to_publish <= 0:
                 self._publish()
                 self._steps_to_publish += self.publish_steps
-                self.pacer.defer(steps - done)
-                return steps
             if self._monotonic() >= deadline:
                 break
         return done
 
-    def _align_steps(self) -> int:
-        """Steps a tick may leave to the next one at a publish instant (ALIGN_SHARE)."""
-        per_tick = self.settings.timer_period * self.settings.real_time_factor / self.params.dt
-        return int(ALIGN_SHARE * min(self.publish_steps, per_tick))
-
     def _publish(self) -> None:
         values = self.sim.latest_array().tolist()
-        self.output.sample(self.stamp_ns(), values)
+        self._last_sample_ns = self.stamp_ns()
+        self.output.sample(self._last_sample_ns, values)
         if self.profile is not None and self.profile.due(self.sim_time):
             self.output.profile(self.stamp_ns(), self.profile.rows(self.sim))
         self.flags.add(self.sim.read_stats(), values[L.D_THETA], values[L.S_PHI2])
@@ -395,7 +397,8 @@ class VirtualRig(ParameterChanges):
 
     # --- services -----------------------------------------------------------------------------
     def reset(self) -> str:
-        """Back to the model's initial state; the gate keeps its safe state and operator."""
+        """Back to the model's initial state; the gate keeps its safe state and operator.
+        Stamps go on from the current one (one step later when a sample already has it)."""
         self._sim_before_reset += self.sim.time
         self.sim.reset()
         inputs = self.sim.inputs
@@ -404,6 +407,8 @@ class VirtualRig(ParameterChanges):
         self.flags.reset()
         self.pacer.pause()
         self._steps_to_publish = self._first_publish_countdown()
+        if self._steps_to_publish <= 0 and self.stamp_ns() <= self._last_sample_ns:
+            self._sim_before_reset += self.params.dt     # the new first sample's own stamp
         self._lockstep_carry = 0             # steps a lockstep period ran beyond its own
         self._failure_reported = False
         if self.gate.watchdog_tripped:

@@ -10,6 +10,13 @@ sink. Other messages (status/, /diagnostics, the scene's fallback) are serialize
 (rclpy.serialization) while anything besides DDS takes them (the recorder, the Foxglove
 WebSocket server), otherwise published as the message (rmw serializes it, once).
 
+Lazy sample topics: a sample topic (mwd/, surface/, /clock) that nobody subscribes to is not
+handed to DDS (a publish there still costs 5-13 us, most of the 14 a tick); which have
+subscribers is read every LISTENERS_REFRESH wall seconds (`ListenedTopics`), so a new
+subscriber hears from the first sample after that, well within DDS's own discovery time.
+Sinks (the recorder, the live views) get every message either way, and the latched status/
+topics are always published.
+
 No QoS event handlers: rclpy adds two waitables per publisher and subscription (incompatible
 QoS, incompatible type) that its executor rebuilds into the wait set on every wake-up, which
 cost sim_node about 6 % of a core at 100 Hz; QUIET_EVENTS and QUIET_SUBSCRIPTION leave them
@@ -17,6 +24,9 @@ out, and ros/qos_watch.py warns about incompatible peers from the ROS graph inst
 """
 
 from __future__ import annotations
+
+import time
+from collections.abc import Callable
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -103,6 +113,7 @@ SAMPLE_DOUBLES: dict[str, tuple[str | None, ...]] = {
     "surface/wob": (Z, Z, "w0", Z, Z, Z),
     "surface/hole_depth": (Z, Z, "hole_depth"),
 }
+LISTENERS_REFRESH = 0.1      # wall s between reads of the sample topics' subscriber counts
 QUIET_EVENTS = PublisherEventCallbacks(use_default_callbacks=False)
 QUIET_SUBSCRIPTION = SubscriptionEventCallbacks(use_default_callbacks=False)
 
@@ -144,6 +155,23 @@ class SampleEncoder:
         return [write(stamp, doubles[a:b]) for write, a, b in self._writers]
 
 
+class ListenedTopics:
+    """Whether each publisher has a subscriber, read again every LISTENERS_REFRESH wall
+    seconds (module doc)."""
+
+    def __init__(self, publishers: list, clock: Callable[[], float] = time.monotonic) -> None:
+        self._publishers, self._clock = publishers, clock
+        self._heard = [True] * len(publishers)
+        self._next = -float("inf")
+
+    def heard(self) -> list[bool]:
+        now = self._clock()
+        if now >= self._next:
+            self._heard = [p.get_subscription_count() > 0 for p in self._publishers]
+            self._next = now + LISTENERS_REFRESH
+        return self._heard
+
+
 def profile_prefix(elements: int) -> bytes:
     """The CDR of a string/profile message up to its doubles: layout.dim = [elements (size
     N, stride 6 N), fields (size 6, stride 6, the comma-separated field names)]."""
@@ -167,6 +195,7 @@ class RigPublishers:
         self.scene = make(MarkerArray, SCENE_TOPIC, SCENE_QOS) if scene else None
         self.encoder = SampleEncoder()
         self._sample_publishers = [*self.sensor.values(), *filter(None, [self.clock])]
+        self._listened = ListenedTopics(self._sample_publishers)
         # string/profile: the N-element string only (profile_elements > 1)
         self.profile = make(Float64MultiArray, PROFILE_TOPIC, SENSOR_QOS) \
             if profile_elements > 1 else None
@@ -182,17 +211,20 @@ class RigPublishers:
 
     def publish_sample(self, sample: np.ndarray, stamp_ns: int) -> None:
         """All mwd/ and surface/ topics from one sample (layout.SAMPLE_FIELDS order), then
-        /clock, every one stamped `stamp_ns`."""
+        /clock, every one stamped `stamp_ns`: to DDS where someone subscribes, to every
+        sink (module doc)."""
         stamp = stamp_bytes(stamp_ns)
         messages = self.encoder.encode(sample, stamp)
         if self.clock is not None:
             messages.append(clock_message(stamp))
+        heard = self._listened.heard()
         if self.sinks:
-            for publisher, data in zip(self._sample_publishers, messages):
-                self.publish_bytes(publisher, data)
+            for publisher, data, to_dds in zip(self._sample_publishers, messages, heard):
+                self.publish_bytes(publisher, data, to_dds)
         else:
-            for publisher, data in zip(self._sample_publishers, messages):
-                publisher.publish(data)
+            for publisher, data, to_dds in zip(self._sample_publishers, messages, heard):
+                if to_dds:
+                    publisher.publish(data)
 
     def publish_profile(self, rows: np.ndarray) -> None:
         """string/profile from the (N, 6) block (rig/string_profile.py), serialized once:
@@ -207,9 +239,11 @@ class RigPublishers:
             return
         self.publish_bytes(publisher, serialize_message(msg))
 
-    def publish_bytes(self, publisher, data: bytes) -> None:
-        """Publish CDR bytes of the publisher's type to DDS and every sink."""
-        publisher.publish(data)
+    def publish_bytes(self, publisher, data: bytes, to_dds: bool = True) -> None:
+        """Publish CDR bytes of the publisher's type to DDS (unless not `to_dds`) and every
+        sink."""
+        if to_dds:
+            publisher.publish(data)
         if self.sinks:
             route = self._routes.get(publisher)
             if route is None:

@@ -6,7 +6,7 @@ import pytest
 from drill_sim_ros.measures import Whirl
 from drill_sim_ros.model.simulator import RunningStats
 from drill_sim_ros.rig.flags import FlagTracker, SlidingExtreme
-from drill_sim_ros.rig.pacing import Pacer
+from drill_sim_ros.rig.pacing import Pacer, aligned_steps
 
 
 def stats(period=0.01, mode=1, stick=0.0, bounce=0.0, contact=0.0, fwd=0.0, bwd=0.0,
@@ -141,3 +141,23 @@ def test_steps_a_tick_had_no_time_for_are_owed_to_the_next():
     assert p.steps_for_tick(0.01) == 1000
     p.carry(600)
     assert p.steps_for_tick(0.02) == 1600 and p.stats.budget_limited == 1
+
+
+def test_a_tick_ends_at_the_last_publish_instant_it_reaches():
+    # instants 400 steps from now and every 1000 after; ticks of 1000 steps
+    assert aligned_steps(1030, 400, 1000, 1000) == 400           # 630 left to the next
+    assert aligned_steps(1430, 400, 1000, 1000) == 1400
+    assert aligned_steps(1000, 0, 1000, 1000) == 1000            # one due now: next at 1000
+    assert aligned_steps(1040, -30, 1000, 1000) == 970           # overshot by a string step
+    assert aligned_steps(2100, 1000, 1000, 1000) == 2000         # two periods owed
+    assert aligned_steps(300, 400, 1000, 1000) == 300            # reaches none
+    assert aligned_steps(1030, 400, 1000, 500) == 1030           # ticks shorter than a period
+    assert aligned_steps(0, 10, 1000, 1000) == 0
+
+
+def test_steps_deferred_on_purpose_are_owed_but_no_budget_limit():
+    pacer = Pacer(timer_period=0.01, dt=1e-5, real_time_factor=1.0, max_backlog=1.0)
+    pacer.steps_for_tick(0.0)
+    pacer.defer(30)
+    assert pacer.steps_for_tick(0.01) == 1030
+    assert pacer.stats.budget_limited == 0

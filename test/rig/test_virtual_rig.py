@@ -75,23 +75,26 @@ def test_ticks_step_the_wall_time_at_the_factor_and_publish_on_schedule():
 
 
 def test_a_jittery_timer_gets_one_segment_and_one_sample_per_tick():
-    """Ticks on a 10 ms schedule, each up to 0.5 ms late (as a timer is), owe 950-1050
-    steps: the tick stops at its publish instant and the jitter goes to the next tick, so
-    the model is called once a tick (twice without the alignment), each sample is published
-    in the tick that reaches it, samples keep their 10 ms schedule and the factor holds."""
+    """Ticks on a 10 ms schedule half a period off the publish instants, each up to 0.5 ms
+    late (as a timer is): each ends at a publish instant, so the model is called once a tick
+    (twice without the alignment), each sample is published in the tick that reaches it,
+    samples keep their 10 ms schedule, and simulated time trails the wall by less than a
+    publish period."""
     rig, out, clock = make()
     calls = []
     advance = rig.sim.advance
     rig.sim.advance = lambda n, *a, **k: calls.append(n) or advance(n, *a, **k)
     lateness = np.random.default_rng(7).uniform(0.0, 5e-4, 300)
     rig.tick()
-    start = clock.now
+    start = clock.now + 0.005                     # half a publish period out of phase
     for k, late in enumerate(lateness, 1):
         clock.now = start + 0.01 * k + late
         rig.tick()
         assert len(out.samples) == int(rig.sim_time * 100 + 1e-6) + 1
-    assert len(calls) <= 300 * 1.05
-    assert rig.sim_time == pytest.approx(clock.now - start, abs=1e-3)
+    assert len(calls) <= 300 + 2
+    assert calls[-290:] == [1000] * 290
+    behind = clock.now - start + 0.005 - rig.sim_time
+    assert 0.0 <= behind < 0.01 + 1e-9
     assert np.allclose(np.diff([s for s, _ in out.samples]), 1e7)
     assert rig.pacer.stats.budget_limited == 0 and not rig.compute_limited
 
