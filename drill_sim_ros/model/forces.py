@@ -38,14 +38,15 @@ def wall_contact(x1, y1, vx1, vy1, w1, p):
     return wall_contact_at(x1, y1, vx1, vy1, w1, p[P_CLEAR], p)
 
 
-@kernel_jit
-def wall_contact_at(x1, y1, vx1, vy1, w1, clearance, p):
-    """`wall_contact` with the radial clearance v (m) given: one element of an N-element
-    string in its own section of hole (the same arithmetic as Disk 1's)."""
+@kernel_jit(inline="always")
+def normal_contact(x1, y1, vx1, vy1, clearance, p):
+    """(delta, cos psi, sin psi, F_n) of Eqs. 4-7 for a pipe centre at (x1, y1) moving at
+    (vx1, vy1) in a hole of radial clearance `clearance` (m); with delta <= 0 (no contact)
+    the other three are not computed (0)."""
     beta = math.sqrt(x1 * x1 + y1 * y1)
     delta = beta - clearance
     if delta <= 0.0:
-        return 0.0, 0.0, 0.0, 0.0, 0.0, delta
+        return delta, 0.0, 0.0, 0.0
     inv_beta = 1.0 / beta
     cos_psi = x1 * inv_beta
     sin_psi = y1 * inv_beta
@@ -53,6 +54,16 @@ def wall_contact_at(x1, y1, vx1, vy1, w1, clearance, p):
     f_n = p[P_KP] * delta + p[P_CP] * v_n                                # Eq. 6
     if f_n < 0.0:
         f_n = 0.0
+    return delta, cos_psi, sin_psi, f_n
+
+
+@kernel_jit
+def wall_contact_at(x1, y1, vx1, vy1, w1, clearance, p):
+    """`wall_contact` with the radial clearance v (m) given: one element of an N-element
+    string in its own section of hole (the same arithmetic as Disk 1's)."""
+    delta, cos_psi, sin_psi, f_n = normal_contact(x1, y1, vx1, vy1, clearance, p)
+    if delta <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, delta
     v_r = -vx1 * sin_psi + vy1 * cos_psi + p[P_PIPE_RADIUS] * w1                 # Eq. 8
     f_t = p[P_MUR] * regularized_friction(v_r, p[P_FSCALE]) * f_n       # Eq. 9
     f1x = -f_n * cos_psi + f_t * sin_psi                                 # Eq. 10
@@ -67,17 +78,9 @@ def wall_contact_dragged(x1, y1, vx1, vy1, w1, vz1, clearance, p):
     tangential v_r (Eq. 8) and axial vz1 together, s = sqrt(v_r^2 + vz1^2), with Eq. 9's
     shape f. Returns wall_contact_at's six values, F_t the tangential part, then the axial
     friction force on the pipe F_z (N, +z into the hole). With vz1 = 0 it is Eq. 9."""
-    beta = math.sqrt(x1 * x1 + y1 * y1)
-    delta = beta - clearance
+    delta, cos_psi, sin_psi, f_n = normal_contact(x1, y1, vx1, vy1, clearance, p)
     if delta <= 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, delta, 0.0
-    inv_beta = 1.0 / beta
-    cos_psi = x1 * inv_beta
-    sin_psi = y1 * inv_beta
-    v_n = vx1 * cos_psi + vy1 * sin_psi                                  # Eq. 7
-    f_n = p[P_KP] * delta + p[P_CP] * v_n                                # Eq. 6
-    if f_n < 0.0:
-        f_n = 0.0
     v_r = -vx1 * sin_psi + vy1 * cos_psi + p[P_PIPE_RADIUS] * w1                 # Eq. 8
     slip = math.sqrt(v_r * v_r + vz1 * vz1)
     per_slip = 0.0
