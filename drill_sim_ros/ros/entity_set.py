@@ -8,6 +8,12 @@ from dataclasses import dataclass, field
 from rclpy.exceptions import InvalidHandle
 
 
+ADDERS = (("subscriptions", "add_subscription"), ("clients", "add_client"),
+          ("services", "add_service"), ("timers", "add_timer"),
+          ("guards", "add_guard_condition"), ("own_guards", "add_guard_condition"))
+HANDLED = tuple(kind for kind, _ in ADDERS)    # the kinds whose handles a wait enters
+
+
 def _runnable(entity) -> bool:
     """rclpy's Executor.can_execute for one thread: a group, and the group agrees."""
     group = entity.callback_group
@@ -46,8 +52,7 @@ class EntitySet:
         """Enter every handle (and waitable) for the wait; drop entities already destroyed.
         Returns what was entered, for leave()."""
         entered = []
-        for kind in ("subscriptions", "clients", "services", "timers", "guards",
-                     "own_guards"):
+        for kind in HANDLED:
             alive = []
             for entity in getattr(self, kind):
                 try:
@@ -89,18 +94,10 @@ class EntitySet:
         return tuple(counts)
 
     def add_to(self, wait_set) -> None:
-        for sub in self.subscriptions:
-            wait_set.add_subscription(sub.handle)
-        for client in self.clients:
-            wait_set.add_client(client.handle)
-        for srv in self.services:
-            wait_set.add_service(srv.handle)
-        for tmr in self.timers:
-            wait_set.add_timer(tmr.handle)
-        for gc in self.guards:
-            wait_set.add_guard_condition(gc.handle)
-        for gc in self.own_guards:
-            wait_set.add_guard_condition(gc.handle)
+        for kind, add in ADDERS:
+            adder = getattr(wait_set, add)
+            for entity in getattr(self, kind):
+                adder(entity.handle)
         for waitable in self.waitables:
             waitable.add_to_wait_set(wait_set)
 
