@@ -23,6 +23,7 @@ import numpy as np
 
 from drill_sim_ros.analysis.torque_drag import sliding_off_bottom
 from drill_sim_ros.model import layout
+from drill_sim_ros.model.coefficients import kernel_param_values
 from drill_sim_ros.model.forces import regularized_friction
 from drill_sim_ros.model.simulator import Simulator
 from drill_sim_ros.scenarios import load_scenario
@@ -46,9 +47,10 @@ def phase(sim: Simulator, v0: float, seconds: float) -> tuple[float, float]:
     return float(np.mean(hooks)), float(np.mean(normal))
 
 
-def sim_scale(p) -> float:
-    """The factor of Eq. 9's argument (forces.regularized_friction's `scale`)."""
-    return 1.0 / p.chi if p.friction_steepness == "divide" else p.chi
+def sliding_friction(p, speed: float) -> float:
+    """mu_r g9(speed): Eq. 9's friction coefficient at a sliding speed (m/s), with the
+    kernel's own argument scale."""
+    return p.mu_r * regularized_friction(speed, kernel_param_values(p)["friction_scale"])
 
 
 def dynamic_rows(name: str, elements: int, speed: float, seconds: float) -> list[str]:
@@ -60,7 +62,7 @@ def dynamic_rows(name: str, elements: int, speed: float, seconds: float) -> list
         sim = Simulator(p, well=scenario.well)
         up, normal_up = phase(sim, -speed, seconds)
         down, normal_down = phase(sim, speed, 0.8 * seconds)
-        mu = p.mu_r * regularized_friction(speed, sim_scale(p))
+        mu = sliding_friction(p, speed)
         expected = (f"  (2 mu_eff sum F_n = {mu * (normal_up + normal_down) / 1e3:.1f} kN)"
                     if drag else "")
         lines.append(f"dynamic, axial_drag {str(drag).lower():5s}  pick-up {up / 1e3:8.1f} kN  "
@@ -72,7 +74,7 @@ def dynamic_rows(name: str, elements: int, speed: float, seconds: float) -> list
 def soft_string_rows(name: str, speed: float) -> list[str]:
     scenario = load_scenario(name)
     p = scenario.params
-    mu = p.mu_r * regularized_friction(speed, sim_scale(p))
+    mu = sliding_friction(p, speed)
     still = sliding_off_bottom(p.replace(mu_r=0.0), scenario.well, -speed).hook_load
     lines = [f"mu_eff = mu_r g9({speed:g} m/s) = {mu:.3f}; soft-string weight along the hole "
              f"{still / 1e3:.1f} kN"]

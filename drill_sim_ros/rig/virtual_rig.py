@@ -216,10 +216,7 @@ class VirtualRig(ParameterChanges):
             want = self.lockstep.steps_per_period - self._lockstep_carry   # a string's
             self._lockstep_carry = self._run(self._capped(want), math.inf) - want  # overshoot
             if self._steps_to_publish <= 0:
-                self._publish()
-                # an overshoot is carried (a string advances in whole string steps), so that
-                # samples keep publish_rate on average; the paper kernel never overshoots
-                self._steps_to_publish += self.publish_steps
+                self._publish_due()
             self.lockstep.stepped()
         return None
 
@@ -288,10 +285,7 @@ class VirtualRig(ParameterChanges):
         done = 0
         while steps is None or done < steps:
             if self._steps_to_publish <= 0:
-                self._publish()
-                # an overshoot is carried (a string advances in whole string steps), so that
-                # samples keep publish_rate on average; the paper kernel never overshoots
-                self._steps_to_publish += self.publish_steps
+                self._publish_due()
             n = self._steps_to_publish if steps is None else min(steps - done,
                                                                   self._steps_to_publish)
             if self.gate.ramping:
@@ -305,11 +299,17 @@ class VirtualRig(ParameterChanges):
                 self._report_failure(result.message)
                 return steps or done
             if steps is not None and done >= steps and self._steps_to_publish <= 0:
-                self._publish()
-                self._steps_to_publish += self.publish_steps
+                self._publish_due()
             if self._monotonic() >= deadline:
                 break
         return done
+
+    def _publish_due(self) -> None:
+        """Publish the sample due now and count to the next instant. An overshoot is carried
+        (a string advances in whole string steps), so that samples keep publish_rate on
+        average; the paper kernel never overshoots."""
+        self._publish()
+        self._steps_to_publish += self.publish_steps
 
     def _publish(self) -> None:
         values = self.sim.latest_array().tolist()

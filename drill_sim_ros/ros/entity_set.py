@@ -51,26 +51,10 @@ class EntitySet:
     def enter(self) -> list:
         """Enter every handle (and waitable) for the wait; drop entities already destroyed.
         Returns what was entered, for leave()."""
-        entered = []
+        entered: list = []
         for kind in HANDLED:
-            alive = []
-            for entity in getattr(self, kind):
-                try:
-                    entity.handle.__enter__()
-                except InvalidHandle:
-                    continue
-                entered.append(entity.handle)
-                alive.append(entity)
-            setattr(self, kind, alive)
-        alive = []
-        for waitable in self.waitables:
-            try:
-                waitable.__enter__()
-            except InvalidHandle:
-                continue
-            entered.append(waitable)
-            alive.append(waitable)
-        self.waitables = alive
+            setattr(self, kind, _entered(getattr(self, kind), lambda e: e.handle, entered))
+        self.waitables = _entered(self.waitables, lambda w: w, entered)
         return entered
 
     @staticmethod
@@ -114,6 +98,21 @@ class EntitySet:
         services = _ready(self.services, wait_set.get_ready_entities("service"))
         waitables = [w for w in self.waitables if w.is_ready(wait_set)]
         return timers, subscriptions, guards, clients, services, waitables
+
+
+def _entered(entities: list, guard_of, entered: list) -> list:
+    """The entities whose guard (a handle, or the waitable itself) could be entered; each
+    guard entered is appended to `entered`."""
+    alive = []
+    for entity in entities:
+        guard = guard_of(entity)
+        try:
+            guard.__enter__()
+        except InvalidHandle:
+            continue
+        entered.append(guard)
+        alive.append(entity)
+    return alive
 
 
 def _ready(entities: list, pointers: list) -> list:

@@ -31,6 +31,7 @@ import inspect
 from collections.abc import Callable
 from functools import partial
 from typing import Any
+from weakref import WeakKeyDictionary
 
 from rclpy.exceptions import InvalidHandle, TimerCancelledError
 from rclpy.executors import (ExternalShutdownException, SingleThreadedExecutor,
@@ -74,7 +75,7 @@ class DirectExecutor(SingleThreadedExecutor):
         self._direct = all(hasattr(self, name) for name in TAKES)
         self._wait_set = None
         self._wait_sizes: tuple[int, ...] = ()
-        self._timer_kinds: dict[int, tuple[Any, str | None, bool]] = {}
+        self._timer_kinds: WeakKeyDictionary = WeakKeyDictionary()   # Timer -> kind
 
     def shutdown(self, timeout_sec: float | None = None) -> bool:
         done = super().shutdown(timeout_sec)
@@ -92,7 +93,7 @@ class DirectExecutor(SingleThreadedExecutor):
         entities = EntitySet.gather(self, self.get_nodes())
         ready = self._wait(entities, timeout_nsec(timeout_sec))
         if ready is not None:
-            self._run_ready(entities, ready)
+            self._run_ready(ready)
 
     # waiting -----------------------------------------------------------------------------
     def _wait(self, entities: EntitySet, wait_ns: int):
@@ -122,7 +123,7 @@ class DirectExecutor(SingleThreadedExecutor):
         return self._wait_set
 
     # running -----------------------------------------------------------------------------
-    def _run_ready(self, entities: EntitySet, ready) -> None:
+    def _run_ready(self, ready) -> None:
         timers, subscriptions, guards, clients, services, waitables = ready
         for tmr in timers:
             if tmr.handle.is_timer_ready():
@@ -142,15 +143,13 @@ class DirectExecutor(SingleThreadedExecutor):
         group = entity.callback_group
         if group is not None and not group.beginning_execution(entity):
             return
+        work = None
         try:
             work = take(entity)
-        except BaseException:
-            if group is not None:
+        finally:
+            if work is None and group is not None:     # nothing to run, or the take failed
                 group.ending_execution(entity)
-            raise
         if work is None:
-            if group is not None:
-                group.ending_execution(entity)
             return
         coroutine = _guarded(work, group, entity)
         try:
@@ -198,7 +197,7 @@ class DirectExecutor(SingleThreadedExecutor):
     def _timer_callback_kind(self, tmr, callback) -> tuple[str | None, bool]:
         """(the parameter annotated TimerInfo or None, whether it is a coroutine function),
         read once per callback object (rclpy reads the signature on every call)."""
-        cached = self._timer_kinds.get(id(tmr))
+        cached = self._timer_kinds.get(tmr)
         if cached is not None and cached[0] is callback:
             return cached[1], cached[2]
         argument = None
@@ -207,5 +206,5 @@ class DirectExecutor(SingleThreadedExecutor):
                 argument = param.name
                 break
         is_coroutine = inspect.iscoroutinefunction(callback)
-        self._timer_kinds[id(tmr)] = (callback, argument, is_coroutine)
+        self._timer_kinds[tmr] = (callback, argument, is_coroutine)
         return argument, is_coroutine
